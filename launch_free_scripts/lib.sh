@@ -1,0 +1,57 @@
+# Shared helpers of the launch-free scripts. Source it; do not run it.
+# Every script: installs missing Debian packages (as root) or prints the exact command,
+# builds the package out of tree (incrementally), and sets up the ROS environment.
+
+SFRSCC_SRC="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# Not "build": rosrun skips <pkg>/build/.
+SFRSCC_BUILD="${SFRSCC_BUILD_DIR:-$SFRSCC_SRC/_build}"
+# ROS's Python tools must run with Debian's python3, not a pyenv/venv shim.
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
+export ROS_LANG_DISABLE="genlisp"
+export MESA_SHADER_CACHE_DISABLE=true
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
+
+sfrscc_log() { printf '[sfrscc] %s\n' "$*" >&2; }
+
+# ensure_deps: every package of debian-packages.txt present, else install (root) or explain.
+ensure_deps() {
+  local missing=() pkg
+  while read -r pkg; do
+    [[ -z "$pkg" || "$pkg" == \#* ]] && continue
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+  done < "$SFRSCC_SRC/launch_free_scripts/debian-packages.txt"
+  [[ ${#missing[@]} -eq 0 ]] && return 0
+  local cmd="apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends ${missing[*]}"
+  if [[ $(id -u) -eq 0 ]]; then
+    sfrscc_log "installing ${#missing[@]} Debian packages: ${missing[*]}"
+    bash -c "$cmd" >&2 || { sfrscc_log "package installation failed"; return 1; }
+  else
+    sfrscc_log "missing Debian packages. Run as root:"
+    echo "  sudo bash -c '$cmd'" >&2
+    return 1
+  fi
+}
+
+# build_tree DIR [cmake args...]: configure once, then incremental build with -j2.
+build_tree() {
+  local dir="$1"; shift
+  if [[ ! -f "$dir/CMakeCache.txt" ]]; then
+    cmake -S "$SFRSCC_SRC" -B "$dir" -DCMAKE_BUILD_TYPE=Release \
+      -DPYTHON_EXECUTABLE=/usr/bin/python3 "$@" >&2 || return 1
+  fi
+  cmake --build "$dir" -j"${SFRSCC_JOBS:-2}" >&2 || return 1
+}
+
+# ros_env: the devel space of the build (not set -u safe, so sourced with nounset off).
+ros_env() {
+  local had_u=0; [[ $- == *u* ]] && had_u=1 && set +u
+  # shellcheck disable=SC1091
+  [[ -f "$SFRSCC_BUILD/devel/setup.bash" ]] && source "$SFRSCC_BUILD/devel/setup.bash"
+  [[ $had_u -eq 1 ]] && set -u
+  return 0
+}
+
+# free_port: an unused loopback TCP port.
+free_port() {
+  /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1]); s.close()'
+}

@@ -1,0 +1,1 @@
+# layer analysis: filled by its issue

@@ -1,0 +1,50 @@
+// Broad phase: Bullet's dynamic AABB tree (btDbvtBroadphase) finds candidate pairs of proxies,
+// and nothing else of Bullet is used (narrow phase, forces and integration are ours).
+//
+// Traps handled here (measured, see README "Broad phase"):
+//  - gDbvtMargin is a process-wide margin in absolute length units (0.05 = 50 mm in SI): set to
+//    0; the caller puts its own Verlet skin into the AABBs.
+//  - the pair cache is conservative and drops stale pairs lazily: callers re-test overlap;
+//  - pair order depends on history: pairs are returned sorted;
+//  - not thread-safe: call from one thread.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "core/types.h"
+
+namespace sfrscc::core {
+
+// A proxy tag: which body (and which chunk of a fibre) a proxy stands for.
+struct ProxyTag {
+  static constexpr uint64_t kFibreBit = uint64_t(1) << 63;
+  static uint64_t element(uint32_t e) { return e; }
+  static uint64_t fibre_chunk(uint32_t f, uint32_t chunk) { return kFibreBit | (uint64_t(f) << 16) | chunk; }
+  static bool is_fibre(uint64_t t) { return (t & kFibreBit) != 0; }
+  static uint32_t body(uint64_t t) { return is_fibre(t) ? uint32_t((t & ~kFibreBit) >> 16) : uint32_t(t); }
+  static uint32_t chunk(uint64_t t) { return uint32_t(t & 0xFFFF); }
+};
+
+class BroadPhase {
+ public:
+  BroadPhase();
+  ~BroadPhase();
+  BroadPhase(const BroadPhase&) = delete;
+  BroadPhase& operator=(const BroadPhase&) = delete;
+
+  // Returns a handle for set_aabb. Chunks of one fibre never pair (filtered on creation).
+  int add_proxy(uint64_t tag, const Vec3& min_m, const Vec3& max_m);
+  void set_aabb(int handle, const Vec3& min_m, const Vec3& max_m);
+  int proxy_count() const;
+  // All overlapping proxy pairs (tag_a < tag_b), sorted, re-tested for real AABB overlap.
+  void find_pairs(std::vector<std::pair<uint64_t, uint64_t>>& out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sfrscc::core

@@ -1,0 +1,367 @@
+#include "core/world.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/broad_phase.h"
+#include "core/world_pairs.h"
+
+namespace sfrscc::core {
+
+std::vector<Wall> open_box_walls(const Vec3& s) {
+  return {Wall{Vec3::UnitZ(), 0.0},     Wall{Vec3::UnitX(), 0.0},     Wall{-Vec3::UnitX(), -s.x()},
+          Wall{Vec3::UnitY(), 0.0},     Wall{-Vec3::UnitY(), -s.y()}};
+}
+
+std::vector<Wall> closed_box_walls(const Vec3& s) {
+  auto w = open_box_walls(s);
+  w.push_back(Wall{-Vec3::UnitZ(), -s.z()});
+  return w;
+}
+
+World::World(const WorldConfig& config)
+    : config_(config), broad_phase_(std::make_unique<BroadPhase>()), pairs_(std::make_unique<Pairs>()) {
+  if (config_.skin_m <= 0) throw std::invalid_argument("skin_m must be > 0");
+  if (config_.fibre_chunk_spheres < 1) throw std::invalid_argument("fibre_chunk_spheres must be >= 1");
+}
+
+World::~World() = default;
+
+uint32_t World::add_element(const Vec3& x, double rc, double ro, double m, const Vec3& v) {
+  if (!(rc > 0) || !(ro >= rc) || !(m > 0)) {
+    std::ostringstream msg;
+    msg << "element: core radius " << rc << " m must be > 0, outer radius " << ro
+        << " m >= core radius, mass " << m << " kg > 0";
+    throw std::invalid_argument(msg.str());
+  }
+  if (elements_.size() >= kFibreBit) throw std::length_error("too many elements");
+  auto& E = elements_;
+  E.position_m.push_back(x);
+  E.velocity_m_per_s.push_back(v);
+  E.angular_velocity_rad_per_s.push_back(Vec3::Zero());
+  E.force_N.push_back(Vec3::Zero());
+  E.torque_N_m.push_back(Vec3::Zero());
+  E.core_radius_m.push_back(rc);
+  E.outer_radius_m.push_back(ro);
+  E.mass_kg.push_back(m);
+  E.inertia_kg_m2.push_back(0.4 * m * ro * ro);
+  E.fixed.push_back(0);
+  if (config_.model == ContactModel::kSfrscc) {
+    const double shell_m3 = 4.0 / 3.0 * kPi * (ro * ro * ro - rc * rc * rc);
+    bridge_span_max_m_ = std::max(bridge_span_max_m_, std::cbrt(config_.sfrscc.ball_ball.bridge_volume_fraction * 2 * shell_m3));
+  }
+  const uint32_t e = uint32_t(E.size() - 1);
+  const double r = element_interaction_radius(e) + 0.5 * config_.skin_m;
+  element_proxy_.push_back(broad_phase_->add_proxy(ProxyTag::element(e), x.array() - r, x.array() + r));
+  element_ref_m_.push_back(x);
+  invalidate();
+  return e;
+}
+
+void World::set_element_fixed(uint32_t e, bool fixed) {
+  elements_.fixed.at(e) = fixed ? 1 : 0;
+  if (fixed) {
+    elements_.velocity_m_per_s[e].setZero();
+    elements_.angular_velocity_rad_per_s[e].setZero();
+  }
+}
+
+void World::set_fibre_geometry(const FibreGeometry& g) {
+  if (!fibres_.position_m.empty()) throw std::logic_error("fibre geometry must be set before fibres are added");
+  if (g.member_m.empty() || !(g.mass_kg > 0)) throw std::invalid_argument("fibre geometry: no members or no mass");
+  fibre_geometry_ = g;
+  has_fibre_geometry_ = true;
+}
+
+uint32_t World::add_fibre(const Vec3& x, const Quat& q, const Vec3& v, const Vec3& L) {
+  if (!has_fibre_geometry_) throw std::logic_error("set_fibre_geometry before add_fibre");
+  const size_t M = fibre_geometry_.member_m.size();
+  if ((fibres_.size() + 1) * M >= (kWallBit & ~kFibreBit)) throw std::length_error("too many fibre spheres");
+  auto& F = fibres_;
+  F.position_m.push_back(x);
+  F.velocity_m_per_s.push_back(v);
+  F.orientation.push_back(q.normalized());
+  F.angular_momentum_N_m_s.push_back(L);
+  F.angular_velocity_rad_per_s.push_back(Vec3::Zero());
+  F.force_N.push_back(Vec3::Zero());
+  F.torque_N_m.push_back(Vec3::Zero());
+  F.member_position_m.resize(F.size() * M);
+  const uint32_t f = uint32_t(F.size() - 1);
+  const Mat3 R = F.orientation[f].toRotationMatrix();
+  for (size_t k = 0; k < M; ++k) F.member_position_m[f * M + k] = x + R * fibre_geometry_.member_m[k];
+  const int C = config_.fibre_chunk_spheres;
+  fibre_proxy_first_.push_back(broad_phase_->proxy_count());
+  for (size_t c0 = 0, chunk = 0; c0 < M; c0 += C, ++chunk)
+    broad_phase_->add_proxy(ProxyTag::fibre_chunk(f, uint32_t(chunk)), x, x);
+  fibre_ref_m_.push_back(x);
+  fibre_ref_q_.push_back(F.orientation[f]);
+  invalidate();
+  return f;
+}
+
+void World::add_wall(const Wall& w) {
+  walls_.push_back(Wall{w.normal.normalized(), w.offset_m});
+  invalidate();
+}
+
+void World::set_walls(const std::vector<Wall>& walls) {
+  walls_.clear();
+  for (const auto& w : walls) add_wall(w);
+}
+
+void World::invalidate() {
+  forces_valid_ = false;
+  rebuild_needed_ = true;
+}
+
+double World::element_interaction_radius(uint32_t e) const {
+  // A bridged pair interacts up to S_rup = paste_sum + span: centre distance R_i + R_j + span.
+  return elements_.outer_radius_m[e] + 0.5 * bridge_span_max_m_;
+}
+
+namespace {
+// Critical step of a damped linear oscillator under explicit central differences:
+// dt_c = (2/omega)(sqrt(1 + zeta^2) - zeta), omega = sqrt(k/m), zeta = c/(2 sqrt(k m)).
+double critical_step_s(double k, double m, double c) {
+  if (!(k > 0) || !(m > 0)) return std::numeric_limits<double>::infinity();
+  const double omega = std::sqrt(k / m);
+  const double zeta = c / (2.0 * std::sqrt(k * m));
+  return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+}  // namespace
+
+double World::stable_time_step_s() const {
+  double m_elem = std::numeric_limits<double>::infinity();
+  for (size_t e = 0; e < elements_.size(); ++e)
+    if (!elements_.fixed[e]) m_elem = std::min(m_elem, elements_.mass_kg[e]);
+  if (!std::isfinite(m_elem) && !elements_.mass_kg.empty())
+    m_elem = *std::min_element(elements_.mass_kg.begin(), elements_.mass_kg.end());
+  const bool have_f = !fibres_.position_m.empty();
+  const double m_fib = have_f ? fibre_geometry_.min_effective_mass_kg : std::numeric_limits<double>::infinity();
+  const bool have_e = std::isfinite(m_elem);
+  // Tangential springs act at the surface of a rolling sphere: effective mass 2m/7.
+  const double mt_elem = 2.0 * m_elem / 7.0;
+  auto pair_mass = [](double a, double b) { return 1.0 / (1.0 / a + 1.0 / b); };
+  double dt = std::numeric_limits<double>::infinity();
+  if (config_.model == ContactModel::kLinearHooke) {
+    const auto& h = config_.hooke;
+    if (have_e) {
+      dt = std::min(dt, critical_step_s(h.k_n_N_per_m, m_elem / 2, h.c_n_N_s_per_m[0]));
+      dt = std::min(dt, critical_step_s(h.k_n_N_per_m, m_elem, h.c_n_N_s_per_m[3]));
+      dt = std::min(dt, critical_step_s(h.k_t_N_per_m, mt_elem / 2, 0));
+    }
+    if (have_f) {
+      dt = std::min(dt, critical_step_s(h.k_n_N_per_m, m_fib / 2, h.c_n_N_s_per_m[2]));
+      dt = std::min(dt, critical_step_s(h.k_n_N_per_m, m_fib, h.c_n_N_s_per_m[4]));
+      dt = std::min(dt, critical_step_s(h.k_t_N_per_m, m_fib / 2, 0));
+      if (have_e) dt = std::min(dt, critical_step_s(h.k_n_N_per_m, pair_mass(m_elem, m_fib), h.c_n_N_s_per_m[1]));
+    }
+  } else {
+    const auto& p = config_.sfrscc;
+    if (have_e) {
+      const double k_bb = p.ball_ball.kelvin.k_n_N_per_m + p.ball_ball.k_aggregate_N_per_m;
+      dt = std::min(dt, critical_step_s(k_bb, m_elem / 2, p.ball_ball.kelvin.c_n_N_s_per_m));
+      const double k_bw = p.ball_wall.k_n_N_per_m + p.ball_ball.k_aggregate_N_per_m;
+      dt = std::min(dt, critical_step_s(k_bw, m_elem, p.ball_wall.c_n_N_s_per_m));
+      dt = std::min(dt, critical_step_s(p.tangential_ball_ball.k_s_N_per_m, mt_elem / 2, 0));
+      dt = std::min(dt, critical_step_s(p.tangential_ball_wall.k_s_N_per_m, mt_elem, 0));
+    }
+    if (have_f) {
+      // Bingham elements: the series spring k_num bounds the stiffness (the slider || dashpot
+      // unit in series only softens it), so the dashpot does not limit the step.
+      dt = std::min(dt, critical_step_s(p.clump_clump.k_num_N_per_m, m_fib / 2, 0));
+      dt = std::min(dt, critical_step_s(p.clump_wall.k_num_N_per_m, m_fib, 0));
+      dt = std::min(dt, critical_step_s(p.tangential_clump_clump.k_s_N_per_m, m_fib / 2, 0));
+      dt = std::min(dt, critical_step_s(p.tangential_clump_wall.k_s_N_per_m, m_fib, 0));
+      if (have_e) {
+        const double m_bc = pair_mass(m_elem, m_fib);
+        dt = std::min(dt, critical_step_s(p.ball_clump.k_num_N_per_m + p.k_core_N_per_m, m_bc, 0));
+        dt = std::min(dt, critical_step_s(p.tangential_ball_clump.k_s_N_per_m, pair_mass(mt_elem, m_fib), 0));
+      }
+    }
+  }
+  if (!std::isfinite(dt)) return 1.0;
+  return config_.dt_safety * dt;
+}
+
+void World::set_time_step(double dt_s) {
+  const double limit = stable_time_step_s();
+  if (!(dt_s > 0) || dt_s > limit) {
+    std::ostringstream msg;
+    msg << "time step dt_s = " << dt_s << " s is outside (0, " << limit
+        << "] s: the stable limit (" << config_.dt_safety
+        << " x the critical step of the stiffest contact for the smallest effective mass)";
+    throw std::invalid_argument(msg.str());
+  }
+  dt_s_ = dt_s;
+}
+
+Vec3 World::fibre_direction(uint32_t f) const { return fibres_.orientation[f] * Vec3::UnitX(); }
+
+void World::update_members() {
+  const size_t M = fibre_geometry_.member_m.size();
+  const long nf = long(fibres_.size());
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) {
+    const Mat3 R = fibres_.orientation[f].toRotationMatrix();
+    const Vec3 X = fibres_.position_m[f];
+    Vec3* out = &fibres_.member_position_m[size_t(f) * M];
+    for (size_t k = 0; k < M; ++k) out[k] = X + R * fibre_geometry_.member_m[k];
+  }
+}
+
+void World::update_fibre_angular_velocity() {
+  const Vec3 inv_I = fibre_geometry_.principal_inertia_kg_m2.cwiseInverse();
+  const long nf = long(fibres_.size());
+  const bool spin = config_.resolve_fibre_spin;
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) {
+    const Mat3 R = fibres_.orientation[f].toRotationMatrix();
+    Vec3 body_L = R.transpose() * fibres_.angular_momentum_N_m_s[f];
+    if (!spin) body_L.x() = 0;
+    fibres_.angular_velocity_rad_per_s[f] = R * body_L.cwiseProduct(inv_I);
+  }
+}
+
+bool World::needs_rebuild() const {
+  if (rebuild_needed_) return true;
+  const double half_skin = 0.5 * config_.skin_m;
+  double max_disp = 0;
+  const long ne = long(elements_.size()), nf = long(fibres_.size());
+#pragma omp parallel for reduction(max : max_disp) schedule(static) if (ne > kParallelMin)
+  for (long e = 0; e < ne; ++e) max_disp = std::max(max_disp, (elements_.position_m[e] - element_ref_m_[e]).norm());
+  const double reach = fibre_geometry_.bounding_radius_m;
+#pragma omp parallel for reduction(max : max_disp) schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) {
+    // Any member moves at most |dX| + 2 sin(theta/2) r_max <= |dX| + theta r_max.
+    const double w = std::min(1.0, std::abs((fibre_ref_q_[f].conjugate() * fibres_.orientation[f]).w()));
+    const double angle = 2.0 * std::acos(w);
+    max_disp = std::max(max_disp, (fibres_.position_m[f] - fibre_ref_m_[f]).norm() + angle * reach);
+  }
+  return max_disp > half_skin;
+}
+
+void World::kick(double h) {
+  const long ne = long(elements_.size()), nf = long(fibres_.size());
+  auto& E = elements_;
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+  for (long e = 0; e < ne; ++e) {
+    if (E.fixed[e]) continue;
+    E.velocity_m_per_s[e] += h / E.mass_kg[e] * E.force_N[e];
+    E.angular_velocity_rad_per_s[e] += h / E.inertia_kg_m2[e] * E.torque_N_m[e];
+  }
+  const double m_f = fibre_geometry_.mass_kg;
+  auto& F = fibres_;
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) {
+    F.velocity_m_per_s[f] += h / m_f * F.force_N[f];
+    F.angular_momentum_N_m_s[f] += h * F.torque_N_m[f];
+  }
+}
+
+void World::drift(double h) {
+  const long ne = long(elements_.size()), nf = long(fibres_.size());
+  auto& E = elements_;
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+  for (long e = 0; e < ne; ++e)
+    if (!E.fixed[e]) E.position_m[e] += h * E.velocity_m_per_s[e];
+  auto& F = fibres_;
+  const Vec3 I = fibre_geometry_.principal_inertia_kg_m2;
+  const bool spin = config_.resolve_fibre_spin;
+  // Free-rotor splitting (Dullweber, Leimkuhler & McLachlan 1997, "NO_SQUISH"-type): exact
+  // rotations about single principal axes, y(h/2) z(h/2) x(h) z(h/2) y(h/2), with the fast
+  // axis (x, the shaft: I_x ~ 2e-4 I_y) in the middle. Symplectic and time-reversible: the
+  // world angular momentum is conserved exactly, the energy error stays bounded.
+  constexpr int kAxis[5] = {1, 2, 0, 2, 1};
+  constexpr double kFrac[5] = {0.5, 0.5, 1.0, 0.5, 0.5};
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) {
+    F.position_m[f] += h * F.velocity_m_per_s[f];
+    Quat q = F.orientation[f];
+    const Vec3 L = F.angular_momentum_N_m_s[f];
+    for (int s = 0; s < 5; ++s) {
+      const int k = kAxis[s];
+      if (k == 0 && !spin) continue;  // axial spin frozen
+      const double body_L_k = (q.conjugate() * L)[k];
+      const double angle = kFrac[s] * h * body_L_k / I[k];
+      q = q * Quat(Eigen::AngleAxisd(angle, Vec3::Unit(k)));
+    }
+    F.orientation[f] = q.normalized();
+  }
+}
+
+void World::check_finite() const {
+  for (size_t e = 0; e < elements_.size(); ++e) {
+    if (!elements_.position_m[e].allFinite() || !elements_.velocity_m_per_s[e].allFinite() ||
+        !elements_.force_N[e].allFinite()) {
+      std::ostringstream msg;
+      msg << "non-finite state of element " << e << " at step " << step_count_ << " (t = " << time_s_
+          << " s): position " << elements_.position_m[e].transpose() << ", force " << elements_.force_N[e].transpose();
+      throw NumericalError(msg.str());
+    }
+  }
+  for (size_t f = 0; f < fibres_.size(); ++f) {
+    if (!fibres_.position_m[f].allFinite() || !fibres_.velocity_m_per_s[f].allFinite() ||
+        !fibres_.force_N[f].allFinite() || !fibres_.torque_N_m[f].allFinite()) {
+      std::ostringstream msg;
+      msg << "non-finite state of fibre " << f << " at step " << step_count_ << " (t = " << time_s_
+          << " s): centroid " << fibres_.position_m[f].transpose() << ", force " << fibres_.force_N[f].transpose();
+      throw NumericalError(msg.str());
+    }
+  }
+}
+
+void World::compute_forces() {
+  update_fibre_angular_velocity();
+  if (needs_rebuild()) rebuild();
+  evaluate_pairs();
+  gather_forces();
+  forces_valid_ = true;
+}
+
+void World::step(int n) {
+  if (!(dt_s_ > 0)) set_time_step(stable_time_step_s());
+  for (int i = 0; i < n; ++i) {
+    if (!forces_valid_) {
+      update_members();
+      compute_forces();
+    }
+    // Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Velocity-dependent forces
+    // (dashpots) see the half-step velocities.
+    kick(0.5 * dt_s_);
+    drift(dt_s_);
+    update_members();
+    compute_forces();
+    kick(0.5 * dt_s_);
+    time_s_ += dt_s_;
+    ++step_count_;
+    check_finite();
+  }
+}
+
+double World::kinetic_energy_J() const {
+  double ke = 0;
+  for (size_t e = 0; e < elements_.size(); ++e)
+    ke += 0.5 * elements_.mass_kg[e] * elements_.velocity_m_per_s[e].squaredNorm() +
+          0.5 * elements_.inertia_kg_m2[e] * elements_.angular_velocity_rad_per_s[e].squaredNorm();
+  const Vec3 inv_I = fibre_geometry_.principal_inertia_kg_m2.cwiseInverse();
+  for (size_t f = 0; f < fibres_.size(); ++f) {
+    const Vec3 body_L = fibres_.orientation[f].conjugate() * fibres_.angular_momentum_N_m_s[f];
+    ke += 0.5 * fibre_geometry_.mass_kg * fibres_.velocity_m_per_s[f].squaredNorm() +
+          0.5 * body_L.dot(body_L.cwiseProduct(inv_I));
+  }
+  return ke;
+}
+
+double World::max_speed_m_per_s() const {
+  double v = 0;
+  for (const auto& x : elements_.velocity_m_per_s) v = std::max(v, x.norm());
+  for (const auto& x : fibres_.velocity_m_per_s) v = std::max(v, x.norm());
+  return v;
+}
+
+}  // namespace sfrscc::core

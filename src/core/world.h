@@ -1,0 +1,171 @@
+// The DEM world: concrete elements, fibres (rigid clumps), formwork walls, the Verlet pair
+// list and the time stepping. Data-oriented: structure of arrays per body kind, pair data in
+// parallel arrays sorted by pair key (deterministic for any thread count), no allocation in
+// the force loop.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/contact_laws.h"
+#include "core/fibre_geometry.h"
+#include "core/params.h"
+#include "core/types.h"
+
+namespace sfrscc::core {
+
+class BroadPhase;
+
+// A formwork wall: the half-space n.x >= offset is inside; distance = n.x - offset.
+struct Wall {
+  Vec3 normal = Vec3::UnitZ();
+  double offset_m = 0.0;
+};
+
+// The open-top mould [0,size]^3 (origin at a bottom corner, z up): floor and four sides.
+std::vector<Wall> open_box_walls(const Vec3& size_m);
+// A closed box (six walls), as in the benchmark cases B1/B2.
+std::vector<Wall> closed_box_walls(const Vec3& size_m);
+
+struct WorldConfig {
+  ContactModel model = ContactModel::kSfrscc;
+  SfrsccContactParams sfrscc{};
+  LinearHookeParams hooke{};
+  Vec3 gravity_m_per_s2 = standard_gravity_m_per_s2();
+  double skin_m = 0.5e-3;       // Verlet skin: pairs closer than this are kept between rebuilds
+  int fibre_chunk_spheres = 16;  // fibre spheres per broad-phase proxy
+  double dt_safety = 0.3;        // stable limit = safety * (critical step of the stiffest contact)
+  bool resolve_fibre_spin = true;  // axial spin of fibres integrated (true) or frozen (false)
+};
+
+struct ElementArrays {
+  std::vector<Vec3> position_m, velocity_m_per_s, angular_velocity_rad_per_s, force_N, torque_N_m;
+  std::vector<double> core_radius_m, outer_radius_m, mass_kg, inertia_kg_m2;
+  std::vector<uint8_t> fixed;  // 1: held in place (fixtures in tests)
+  size_t size() const { return position_m.size(); }
+};
+
+struct FibreArrays {
+  std::vector<Vec3> position_m;          // centre of mass
+  std::vector<Vec3> velocity_m_per_s;
+  std::vector<Quat> orientation;         // body (principal, x = shaft) to world
+  std::vector<Vec3> angular_momentum_N_m_s;  // world frame
+  std::vector<Vec3> angular_velocity_rad_per_s;  // world frame, derived from L each step
+  std::vector<Vec3> force_N, torque_N_m;
+  std::vector<Vec3> member_position_m;   // fibres x members, world frame
+  size_t size() const { return position_m.size(); }
+};
+
+// Stops a cast: a non-finite value appeared in the state. The message names the body.
+struct NumericalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct StepStats {
+  size_t pairs = 0;          // entries of the Verlet list
+  size_t contacts = 0;       // pairs with a non-zero interaction this step
+  size_t rebuilds = 0;       // Verlet list rebuilds since start
+};
+
+class World {
+ public:
+  explicit World(const WorldConfig& config);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const WorldConfig& config() const { return config_; }
+
+  // Bodies. Element inertia is that of a uniform sphere of the outer radius (2/5 m R^2).
+  uint32_t add_element(const Vec3& position_m, double core_radius_m, double outer_radius_m, double mass_kg,
+                       const Vec3& velocity_m_per_s = Vec3::Zero());
+  void set_element_fixed(uint32_t e, bool fixed);
+  // One fibre type per world; must be set before the first add_fibre.
+  void set_fibre_geometry(const FibreGeometry& g);
+  const FibreGeometry& fibre_geometry() const { return fibre_geometry_; }
+  uint32_t add_fibre(const Vec3& position_m, const Quat& orientation, const Vec3& velocity_m_per_s = Vec3::Zero(),
+                     const Vec3& angular_momentum_N_m_s = Vec3::Zero());
+  void add_wall(const Wall& w);
+  void set_walls(const std::vector<Wall>& walls);
+  const std::vector<Wall>& walls() const { return walls_; }
+
+  // Time step. stable_time_step_s() is computed from the laws and the current bodies
+  // (smallest effective mass against the stiffest spring of each pair class).
+  double stable_time_step_s() const;
+  // Throws std::invalid_argument naming the limit when dt exceeds stable_time_step_s().
+  void set_time_step(double dt_s);
+  double time_step_s() const { return dt_s_; }
+
+  // Advance n steps (velocity Verlet; fibres: symplectic splitting of the free rotor).
+  // Throws NumericalError (state left at the last finite step's values is not guaranteed).
+  void step(int n = 1);
+
+  double time_s() const { return time_s_; }
+  int64_t step_count() const { return step_count_; }
+  ElementArrays& elements() { return elements_; }
+  const ElementArrays& elements() const { return elements_; }
+  FibreArrays& fibres() { return fibres_; }
+  const FibreArrays& fibres() const { return fibres_; }
+  // Unit shaft direction p of fibre f (body x in the world frame).
+  Vec3 fibre_direction(uint32_t f) const;
+  double kinetic_energy_J() const;
+  double max_speed_m_per_s() const;
+  StepStats stats() const { return stats_; }
+  // Sum over active contacts of |F_n| per pair class (diagnostics, tests).
+  size_t contacts_of_class(PairClass c) const;
+  // Call after moving bodies by hand: positions changed, pair list and forces must be rebuilt.
+  void invalidate();
+
+  // Contact list as flat arrays (restart state): key (a<<32|b), class, shear force, plastic, bridge.
+  struct ContactState {
+    std::vector<uint64_t> key;
+    std::vector<double> shear_force_N;  // 3 per contact
+    std::vector<double> plastic_m;
+    std::vector<uint8_t> bridge;
+  };
+  ContactState contact_state() const;
+  void set_contact_state(const ContactState& s);
+  void set_clock(double time_s, int64_t step) { time_s_ = time_s; step_count_ = step; }
+
+  // Sphere ids (pair keys): elements are their index; fibre members set this bit; walls too.
+  static constexpr uint32_t kFibreBit = 0x80000000u;
+  static constexpr uint32_t kWallBit = 0xC0000000u;
+
+ private:
+  struct Pairs;
+  void update_members();
+  void update_fibre_angular_velocity();
+  bool needs_rebuild() const;
+  void rebuild();
+  void compute_forces();
+  void evaluate_pairs();
+  void gather_forces();
+  void kick(double h);
+  void drift(double h);
+  double element_interaction_radius(uint32_t e) const;
+  void check_finite() const;
+
+  WorldConfig config_;
+  ElementArrays elements_;
+  FibreArrays fibres_;
+  FibreGeometry fibre_geometry_;
+  bool has_fibre_geometry_ = false;
+  std::vector<Wall> walls_;
+  std::unique_ptr<BroadPhase> broad_phase_;
+  std::vector<int> element_proxy_, fibre_proxy_first_;
+  std::unique_ptr<Pairs> pairs_;
+  std::vector<Vec3> element_ref_m_, fibre_ref_m_;
+  std::vector<Quat> fibre_ref_q_;
+  double dt_s_ = 0;
+  double time_s_ = 0;
+  int64_t step_count_ = 0;
+  bool forces_valid_ = false;
+  bool rebuild_needed_ = true;
+  double bridge_span_max_m_ = 0;
+  StepStats stats_;
+};
+
+}  // namespace sfrscc::core

@@ -1,0 +1,393 @@
+// Verlet list rebuild, the per-pair contact evaluation (the single dispatch point of the laws,
+// Table 3) and the deterministic gather of pair forces onto bodies.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/broad_phase.h"
+#include "core/world.h"
+#include "core/world_pairs.h"
+
+namespace sfrscc::core {
+
+namespace {
+
+constexpr uint32_t kFibreBit = World::kFibreBit;
+constexpr uint32_t kWallBit = World::kWallBit;
+
+inline bool is_wall(uint32_t id) { return (id & kWallBit) == kWallBit; }
+inline bool is_member(uint32_t id) { return (id & kWallBit) == kFibreBit; }
+inline uint64_t pair_key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+
+PairClass classify(uint32_t a, uint32_t b) {
+  // a < b: an element is always a, a wall always b.
+  if (is_wall(b)) return is_member(a) ? PairClass::kClumpWall : PairClass::kBallWall;
+  if (is_member(a)) return PairClass::kClumpClump;
+  return is_member(b) ? PairClass::kBallClump : PairClass::kBallBall;
+}
+
+}  // namespace
+
+void World::rebuild() {
+  const size_t ne = elements_.size(), nf = fibres_.size();
+  const size_t M = fibre_geometry_.member_m.size();
+  const double skin = config_.skin_m, half_skin = 0.5 * skin;
+  const double r_f = fibre_geometry_.sphere_radius_m;
+  const int C = config_.fibre_chunk_spheres;
+  // 1. Proxies: one per element, one per chunk of C fibre spheres, AABBs grown by half the skin.
+  for (size_t e = 0; e < ne; ++e) {
+    const double r = element_interaction_radius(uint32_t(e)) + half_skin;
+    const Vec3& x = elements_.position_m[e];
+    broad_phase_->set_aabb(element_proxy_[e], x.array() - r, x.array() + r);
+    element_ref_m_[e] = x;
+  }
+  for (size_t f = 0; f < nf; ++f) {
+    int handle = fibre_proxy_first_[f];
+    for (size_t c0 = 0; c0 < M; c0 += C, ++handle) {
+      Vec3 lo = fibres_.member_position_m[f * M + c0], hi = lo;
+      for (size_t k = c0; k < std::min(M, c0 + C); ++k) {
+        lo = lo.cwiseMin(fibres_.member_position_m[f * M + k]);
+        hi = hi.cwiseMax(fibres_.member_position_m[f * M + k]);
+      }
+      broad_phase_->set_aabb(handle, lo.array() - (r_f + half_skin), hi.array() + (r_f + half_skin));
+    }
+    fibre_ref_m_[f] = fibres_.position_m[f];
+    fibre_ref_q_[f] = fibres_.orientation[f];
+  }
+  std::vector<std::pair<uint64_t, uint64_t>> proxy_pairs;
+  broad_phase_->find_pairs(proxy_pairs);
+
+  // 2. Narrow the proxy pairs to sphere pairs within the skin (thread-local, then sorted).
+  const int nthreads = omp_get_max_threads();
+  std::vector<std::vector<uint64_t>> local(nthreads);
+  const long npp = long(proxy_pairs.size());
+  const auto& X = elements_.position_m;
+  const auto& XM = fibres_.member_position_m;
+#pragma omp parallel if (npp > kParallelMin)
+  {
+    auto& out = local[omp_get_thread_num()];
+#pragma omp for schedule(dynamic, 64)
+    for (long i = 0; i < npp; ++i) {
+      const uint64_t ta = proxy_pairs[i].first, tb = proxy_pairs[i].second;
+      const uint32_t ba = ProxyTag::body(ta), bb = ProxyTag::body(tb);
+      if (!ProxyTag::is_fibre(ta) && !ProxyTag::is_fibre(tb)) {
+        const double reach = element_interaction_radius(ba) + element_interaction_radius(bb) + skin;
+        if ((X[ba] - X[bb]).squaredNorm() < reach * reach) out.push_back(pair_key(ba, bb));
+      } else if (!ProxyTag::is_fibre(ta)) {
+        const double reach = elements_.outer_radius_m[ba] + r_f + skin;
+        const size_t k0 = size_t(ProxyTag::chunk(tb)) * C, k1 = std::min(M, k0 + C);
+        for (size_t k = k0; k < k1; ++k)
+          if ((X[ba] - XM[bb * M + k]).squaredNorm() < reach * reach)
+            out.push_back(pair_key(ba, kFibreBit | uint32_t(bb * M + k)));
+      } else {
+        const double reach = 2 * r_f + skin;
+        const size_t a0 = size_t(ProxyTag::chunk(ta)) * C, a1 = std::min(M, a0 + C);
+        const size_t b0 = size_t(ProxyTag::chunk(tb)) * C, b1 = std::min(M, b0 + C);
+        for (size_t ka = a0; ka < a1; ++ka)
+          for (size_t kb = b0; kb < b1; ++kb)
+            if ((XM[ba * M + ka] - XM[bb * M + kb]).squaredNorm() < reach * reach) {
+              const uint32_t ia = kFibreBit | uint32_t(ba * M + ka), ib = kFibreBit | uint32_t(bb * M + kb);
+              out.push_back(ia < ib ? pair_key(ia, ib) : pair_key(ib, ia));
+            }
+      }
+    }
+  }
+  std::vector<uint64_t> keys;
+  size_t total = 0;
+  for (const auto& l : local) total += l.size();
+  keys.reserve(total + ne + nf * 4);
+  for (const auto& l : local) keys.insert(keys.end(), l.begin(), l.end());
+  // Walls are planes: a direct distance test per sphere (no proxies needed).
+  for (uint32_t w = 0; w < walls_.size(); ++w) {
+    const Wall& wall = walls_[w];
+    for (size_t e = 0; e < ne; ++e)
+      if (wall.normal.dot(X[e]) - wall.offset_m - elements_.outer_radius_m[e] < skin)
+        keys.push_back(pair_key(uint32_t(e), kWallBit | w));
+    for (size_t s = 0; s < nf * M; ++s)
+      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+  }
+  std::sort(keys.begin(), keys.end());
+
+  // 3. Carry the contact histories over (both lists sorted: one merge pass).
+  Pairs next;
+  next.resize(keys.size());
+  const Pairs& prev = *pairs_;
+  size_t j = 0;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    next.key[i] = keys[i];
+    next.cls[i] = classify(uint32_t(keys[i] >> 32), uint32_t(keys[i]));
+    while (j < prev.size() && prev.key[j] < keys[i]) ++j;
+    next.hist[i] = (j < prev.size() && prev.key[j] == keys[i]) ? prev.hist[j] : ContactHistory{};
+    next.active[i] = 0;
+    if (next.cls[i] == PairClass::kBallBall && config_.model == ContactModel::kSfrscc) {
+      const uint32_t a = uint32_t(keys[i] >> 32), b = uint32_t(keys[i]);
+      next.law[i] = uint32_t(next.ball_ball_law.size());
+      next.ball_ball_law.push_back(SixZoneLaw::resolve(config_.sfrscc.ball_ball, elements_.core_radius_m[a],
+                                                       elements_.outer_radius_m[a], elements_.core_radius_m[b],
+                                                       elements_.outer_radius_m[b]));
+    }
+  }
+  // 4. Gather lists per element and per fibre member, in pair order (deterministic sums).
+  next.element_offset.assign(ne + 1, 0);
+  next.member_offset.assign(nf * M + 1, 0);
+  auto count = [&](uint32_t id) {
+    if (is_wall(id)) return;
+    if (is_member(id)) ++next.member_offset[(id & ~kFibreBit) + 1];
+    else ++next.element_offset[id + 1];
+  };
+  for (uint64_t k : keys) {
+    count(uint32_t(k >> 32));
+    count(uint32_t(k));
+  }
+  for (size_t i = 0; i < ne; ++i) next.element_offset[i + 1] += next.element_offset[i];
+  for (size_t i = 0; i < nf * M; ++i) next.member_offset[i + 1] += next.member_offset[i];
+  next.element_entry.resize(next.element_offset[ne]);
+  next.member_entry.resize(next.member_offset[nf * M]);
+  std::vector<uint32_t> fill_e(next.element_offset.begin(), next.element_offset.end() - 1);
+  std::vector<uint32_t> fill_m(next.member_offset.begin(), next.member_offset.end() - 1);
+  for (size_t p = 0; p < keys.size(); ++p) {
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t id = side == 0 ? uint32_t(keys[p] >> 32) : uint32_t(keys[p]);
+      if (is_wall(id)) continue;
+      if (is_member(id)) next.member_entry[fill_m[id & ~kFibreBit]++] = uint32_t(p * 2 + side);
+      else next.element_entry[fill_e[id]++] = uint32_t(p * 2 + side);
+    }
+  }
+  *pairs_ = std::move(next);
+  rebuild_needed_ = false;
+  ++stats_.rebuilds;
+}
+
+void World::evaluate_pairs() {
+  Pairs& P = *pairs_;
+  const long np = long(P.size());
+  const size_t M = fibre_geometry_.member_m.size();
+  const double dt = dt_s_;
+  const double r_f = fibre_geometry_.sphere_radius_m;
+  const auto& E = elements_;
+  const auto& F = fibres_;
+  const auto& sp = config_.sfrscc;
+  const auto& hk = config_.hooke;
+  const bool hooke = config_.model == ContactModel::kLinearHooke;
+  size_t active_count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : active_count) if (np > kParallelMin)
+  for (long p = 0; p < np; ++p) {
+    const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
+    const PairClass cls = P.cls[p];
+    ContactHistory& h = P.hist[p];
+    // Kinematics of the two spheres: position, centre velocity, angular velocity.
+    Vec3 xa, va, wa, xb = Vec3::Zero(), vb = Vec3::Zero(), wb = Vec3::Zero();
+    auto sphere = [&](uint32_t id, Vec3& x, Vec3& v, Vec3& w) {
+      if (is_member(id)) {
+        const uint32_t s = id & ~kFibreBit, f = uint32_t(s / M);
+        x = F.member_position_m[s];
+        w = F.angular_velocity_rad_per_s[f];
+        v = F.velocity_m_per_s[f] + w.cross(x - F.position_m[f]);
+      } else {
+        x = E.position_m[id];
+        v = E.velocity_m_per_s[id];
+        w = E.angular_velocity_rad_per_s[id];
+      }
+    };
+    sphere(a, xa, va, wa);
+    Vec3 n;
+    double dist;
+    const bool wall = is_wall(b);
+    if (wall) {
+      const Wall& W = walls_[b & ~kWallBit];
+      n = W.normal;
+      dist = n.dot(xa) - W.offset_m;
+    } else {
+      sphere(b, xb, vb, wb);
+      const Vec3 d = xa - xb;
+      dist = d.norm();
+      n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+    }
+    const double rate = n.dot(va - vb);  // dS/dt: > 0 when separating
+    double f_n = 0, la = 0, lb = 0;      // normal force (repulsive > 0), lever arms
+    bool touching = false;
+    double mu = sp.mu_outer;
+    const BinghamHookeParams* tang = nullptr;
+    const double ra = is_member(a) ? r_f : E.outer_radius_m[a];
+    const double rb = wall ? 0.0 : (is_member(b) ? r_f : E.outer_radius_m[b]);
+
+    if (hooke) {
+      // Benchmark law B1/B2 for every class: overlap of the spheres (or sphere and plane).
+      const double overlap = ra + rb - dist;
+      touching = overlap > 0;
+      if (touching) {
+        f_n = linear_hooke_normal_N(hk.k_n_N_per_m, hk.c_n_N_s_per_m[int(cls)], overlap, rate);
+        la = ra - 0.5 * overlap;
+        lb = rb - 0.5 * overlap;
+      }
+    } else {
+      // Table 3: the law of each pair class.
+      switch (cls) {
+        case PairClass::kBallBall: {
+          const SixZoneLaw& law = P.ball_ball_law[P.law[p]];
+          const double core_gap = dist - (E.core_radius_m[a] + E.core_radius_m[b]);
+          touching = core_gap < law.paste_sum_m || (h.bridge && core_gap < law.s_rup_m);
+          f_n = law.force_N(core_gap, rate, h.bridge);
+          mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
+          tang = &sp.tangential_ball_ball;
+          la = dist * ra / (ra + rb);
+          lb = dist - la;
+          break;
+        }
+        case PairClass::kBallWall: {
+          const double paste_gap = dist - E.outer_radius_m[a], core_gap = dist - E.core_radius_m[a];
+          touching = paste_gap < 0;
+          f_n = kelvin_wall_force_N(sp.ball_wall, sp.ball_ball.k_aggregate_N_per_m, paste_gap, core_gap, rate);
+          mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
+          tang = &sp.tangential_ball_wall;
+          la = dist;
+          break;
+        }
+        case PairClass::kBallClump: {
+          // Gap to the element's paste surface; the aggregate core is a hard limit.
+          const double overlap = E.outer_radius_m[a] + r_f - dist;
+          const double core_overlap = E.core_radius_m[a] + r_f - dist;
+          touching = overlap > 0;
+          if (touching) {
+            f_n = bingham_normal_force_N(sp.ball_clump, overlap, dt, h.normal_plastic_m);
+            if (core_overlap > 0) f_n += sp.k_core_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
+          }
+          mu = core_overlap > 0 ? sp.mu_inner : sp.mu_outer;
+          tang = &sp.tangential_ball_clump;
+          la = dist - r_f;
+          lb = r_f;
+          break;
+        }
+        case PairClass::kClumpClump: {
+          const double overlap = 2 * r_f - dist;  // steel on steel
+          touching = overlap > 0;
+          if (touching) f_n = bingham_normal_force_N(sp.clump_clump, overlap, dt, h.normal_plastic_m);
+          mu = sp.mu_inner;
+          tang = &sp.tangential_clump_clump;
+          la = lb = 0.5 * dist;
+          break;
+        }
+        case PairClass::kClumpWall: {
+          const double overlap = r_f - dist;
+          touching = overlap > 0;
+          if (touching) f_n = bingham_normal_force_N(sp.clump_wall, overlap, dt, h.normal_plastic_m);
+          mu = sp.mu_inner;
+          tang = &sp.tangential_clump_wall;
+          la = dist;
+          break;
+        }
+      }
+    }
+    if (!touching) {
+      // Separated: the contact forgets its shear and slider state (the bridge keeps its own
+      // memory inside the six-zone law).
+      const uint8_t bridge = h.bridge;
+      h = ContactHistory{};
+      h.bridge = bridge;
+      P.force_on_a_N[p].setZero();
+      P.torque_a_N_m[p].setZero();
+      P.torque_b_N_m[p].setZero();
+      P.active[p] = 0;
+      continue;
+    }
+    // Relative velocity of the contact points (a relative to b), tangential part.
+    const Vec3 v_rel = (va + wa.cross(-la * n)) - (vb + wb.cross(lb * n));
+    const Vec3 v_t = v_rel - n * n.dot(v_rel);
+    const Vec3 f_t = hooke ? linear_hooke_tangential_N(hk.k_t_N_per_m, hk.mu, n, v_t, dt, f_n, h.shear_force_N)
+                           : bingham_hooke_force_N(*tang, n, v_t, dt, f_n, mu, h.shear_force_N);
+    P.force_on_a_N[p] = f_n * n + f_t;
+    P.torque_a_N_m[p] = (-la * n).cross(f_t);
+    P.torque_b_N_m[p] = (lb * n).cross(-f_t);
+    P.active[p] = 1;
+    ++active_count;
+  }
+  stats_.pairs = P.size();
+  stats_.contacts = active_count;
+}
+
+void World::gather_forces() {
+  const Pairs& P = *pairs_;
+  auto& E = elements_;
+  auto& F = fibres_;
+  const long ne = long(E.size()), nf = long(F.size());
+  const size_t M = fibre_geometry_.member_m.size();
+  const Vec3 g = config_.gravity_m_per_s2;
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+  for (long e = 0; e < ne; ++e) {
+    Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
+    for (uint32_t i = P.element_offset[e]; i < P.element_offset[e + 1]; ++i) {
+      const uint32_t p = P.element_entry[i] >> 1;
+      if (P.element_entry[i] & 1) {
+        f -= P.force_on_a_N[p];
+        t += P.torque_b_N_m[p];
+      } else {
+        f += P.force_on_a_N[p];
+        t += P.torque_a_N_m[p];
+      }
+    }
+    E.force_N[e] = f;
+    E.torque_N_m[e] = t;
+  }
+  const double m_f = fibre_geometry_.mass_kg;
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long fi = 0; fi < nf; ++fi) {
+    Vec3 f = m_f * g, t = Vec3::Zero();
+    const Vec3 X = F.position_m[fi];
+    for (size_t k = 0; k < M; ++k) {
+      const size_t s = size_t(fi) * M + k;
+      Vec3 fk = Vec3::Zero(), tk = Vec3::Zero();
+      for (uint32_t i = P.member_offset[s]; i < P.member_offset[s + 1]; ++i) {
+        const uint32_t p = P.member_entry[i] >> 1;
+        if (P.member_entry[i] & 1) {
+          fk -= P.force_on_a_N[p];
+          tk += P.torque_b_N_m[p];
+        } else {
+          fk += P.force_on_a_N[p];
+          tk += P.torque_a_N_m[p];
+        }
+      }
+      f += fk;
+      t += (F.member_position_m[s] - X).cross(fk) + tk;
+    }
+    F.force_N[fi] = f;
+    F.torque_N_m[fi] = t;
+  }
+}
+
+size_t World::contacts_of_class(PairClass c) const {
+  size_t n = 0;
+  for (size_t p = 0; p < pairs_->size(); ++p) n += (pairs_->cls[p] == c && pairs_->active[p]) ? 1 : 0;
+  return n;
+}
+
+World::ContactState World::contact_state() const {
+  ContactState s;
+  const Pairs& P = *pairs_;
+  for (size_t p = 0; p < P.size(); ++p) {
+    s.key.push_back(P.key[p]);
+    for (int i = 0; i < 3; ++i) s.shear_force_N.push_back(P.hist[p].shear_force_N[i]);
+    s.plastic_m.push_back(P.hist[p].normal_plastic_m);
+    s.bridge.push_back(P.hist[p].bridge);
+  }
+  return s;
+}
+
+void World::set_contact_state(const ContactState& s) {
+  Pairs prev;
+  prev.resize(s.key.size());
+  for (size_t p = 0; p < s.key.size(); ++p) {
+    prev.key[p] = s.key[p];
+    prev.hist[p].shear_force_N = Vec3(s.shear_force_N[3 * p], s.shear_force_N[3 * p + 1], s.shear_force_N[3 * p + 2]);
+    prev.hist[p].normal_plastic_m = s.plastic_m[p];
+    prev.hist[p].bridge = s.bridge[p];
+  }
+  *pairs_ = std::move(prev);
+  // Rebuild at the restored positions: the merge carries these histories into the new list.
+  update_members();
+  rebuild();
+  forces_valid_ = false;
+  rebuild_needed_ = false;
+}
+
+}  // namespace sfrscc::core

@@ -1,0 +1,1 @@
+# layer io: filled by its issue

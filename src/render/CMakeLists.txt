@@ -1,0 +1,1 @@
+# layer render: filled by its issue

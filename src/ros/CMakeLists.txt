@@ -1,0 +1,1 @@
+# layer ros: filled by its issue

@@ -1,0 +1,21 @@
+# One gtest executable per layer; ctest discovers every TEST as its own test.
+# sfrscc_add_gtest(NAME SOURCES... LIBS ...)
+function(sfrscc_add_gtest name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "OMP_WAIT_POLICY=passive;MESA_SHADER_CACHE_DISABLE=true")
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(bench)
+foreach(layer analysis io render apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+if(SFRSCC_WITH_ROS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros/CMakeLists.txt)
+  add_subdirectory(ros)
+endif()

@@ -1,0 +1,1 @@
+# Benchmarks (not tests): throughput on fixed cases. See tests/bench/README.md.
