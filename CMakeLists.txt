@@ -56,11 +56,14 @@ endif()
 # Every program lands in one folder (the devel space's lib/sfrscc_dem with ROS, so rosrun finds it).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${SFRSCC_BIN_DIR})
 
+# Developers may build a subset of the layers (e.g. -DSFRSCC_SKIP_LAYERS="render;apps").
+set(SFRSCC_SKIP_LAYERS "" CACHE STRING "Layers not to build (developer option)")
 add_subdirectory(src/core)
-add_subdirectory(src/analysis)
-add_subdirectory(src/io)
-add_subdirectory(src/render)
-add_subdirectory(src/apps)
+foreach(layer analysis io render apps)
+  if(NOT layer IN_LIST SFRSCC_SKIP_LAYERS)
+    add_subdirectory(src/${layer})
+  endif()
+endforeach()
 if(SFRSCC_WITH_ROS)
   add_subdirectory(src/ros)
 endif()

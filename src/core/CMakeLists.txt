@@ -4,6 +4,7 @@ add_library(sfrscc_core
   contact_laws.cc
   fibre_geometry.cc
   mix.cc
+  placement.cc
   world.cc
   world_forces.cc)
 target_include_directories(sfrscc_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

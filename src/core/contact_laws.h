@@ -31,7 +31,17 @@ struct ContactHistory {
   Vec3 shear_force_N = Vec3::Zero();  // elastic tangential spring force, kept in the contact plane
   double normal_plastic_m = 0.0;      // Bingham slider displacement u_p (fibre contacts)
   uint8_t bridge = 0;                 // six-zone law: 1 while a paste bridge holds the pair
+  uint8_t touching = 0;               // 1 after the first step in contact
 };
+
+// A Bingham contact starts stress-free: on first touch the slider takes up the overlap except
+// for this step's approach, u_p = max(0, overlap + (dS/dt) dt). Bodies created inside each
+// other's paste (spawned fresh concrete) are then not shot apart by a stored spring force.
+inline void start_bingham_contact(ContactHistory& h, double overlap_m, double gap_rate_m_per_s, double dt_s) {
+  if (h.touching) return;
+  const double approach_m = -gap_rate_m_per_s * dt_s;
+  h.normal_plastic_m = overlap_m - approach_m > 0 ? overlap_m - approach_m : 0.0;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Fig. 5: element–element normal law, resolved for one pair (radii enter through the bridge).

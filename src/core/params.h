@@ -28,7 +28,11 @@ struct SixZoneParams {
 };
 
 // Bingham normal element (fibre contacts): slider (bond_n) parallel to dashpot C_n, with a stiff
-// numerical spring k_num in series, integrated by return mapping.
+// numerical spring k_num in series, integrated by return mapping. It acts in the paste between
+// the surfaces: for ball–clump the element's paste layer, for clump–clump and clump–wall a paste
+// film of thickness paste_film_m around the steel. Behind the paste is a hard limit (the
+// element's aggregate core, the other steel wire, the formwork) with stiffness k_hard, so
+// fibres never pass through aggregates, each other or the mould.
 struct BinghamParams {
   double bond_n_N = 5.0e-5;
   double c_n_N_s_per_m = 0.02;
@@ -36,6 +40,8 @@ struct BinghamParams {
   // Fraction of bond_n the contact can carry in tension before it lets go (paste adhesion).
   // 0: compression only (steel against formwork or steel).
   double tension_fraction = 0.0;
+  double paste_film_m = 0.0;      // clump–clump, clump–wall: paste film (ball–clump: the layer)
+  double k_hard_N_per_m = 2.0e4;  // hard limit behind the paste
 };
 
 // Bingham-Hooke tangential element: spring k_s in series with (slider bond_s || dashpot C_s),
@@ -50,16 +56,14 @@ struct BinghamHookeParams {
 struct SfrsccContactParams {
   SixZoneParams ball_ball{};
   KelvinParams ball_wall{1.0e4, 0.7};
-  BinghamParams ball_clump{5.0e-5, 0.02, 2.0e3, 1.0};
-  BinghamParams clump_clump{2.0e-5, 0.01, 2.0e3, 0.0};
-  BinghamParams clump_wall{2.0e-5, 0.01, 2.0e3, 0.0};
+  BinghamParams ball_clump{5.0e-5, 0.02, 2.0e3, 1.0, 0.0, 2.0e4};
+  BinghamParams clump_clump{2.0e-5, 0.01, 2.0e3, 0.0, 0.25e-3, 5.0e3};
+  BinghamParams clump_wall{2.0e-5, 0.01, 2.0e3, 0.0, 0.25e-3, 1.0e4};
   BinghamHookeParams tangential_ball_ball{};
   BinghamHookeParams tangential_ball_clump{2.0e3, 0.02, 3.0e-5};
   BinghamHookeParams tangential_clump_clump{2.0e3, 0.01, 1.0e-5};
   BinghamHookeParams tangential_ball_wall{5.0e3, 0.2, 3.0e-3};
   BinghamHookeParams tangential_clump_wall{2.0e3, 0.01, 1.0e-5};
-  // Hard limit of an element's aggregate core for fibre spheres (stiff repulsion on reaching it).
-  double k_core_N_per_m = 2.0e4;
   // Coulomb friction (paper §4.3): inner phases (cores, steel) touching / only outer (paste).
   double mu_inner = 0.7;
   double mu_outer = 0.5;

@@ -173,13 +173,16 @@ double World::stable_time_step_s() const {
     if (have_f) {
       // Bingham elements: the series spring k_num bounds the stiffness (the slider || dashpot
       // unit in series only softens it), so the dashpot does not limit the step.
-      dt = std::min(dt, critical_step_s(p.clump_clump.k_num_N_per_m, m_fib / 2, 0));
-      dt = std::min(dt, critical_step_s(p.clump_wall.k_num_N_per_m, m_fib, 0));
+      dt = std::min(dt, critical_step_s(p.clump_clump.k_num_N_per_m + p.clump_clump.k_hard_N_per_m, m_fib / 2,
+                                        p.clump_clump.c_n_N_s_per_m));
+      dt = std::min(dt, critical_step_s(p.clump_wall.k_num_N_per_m + p.clump_wall.k_hard_N_per_m, m_fib,
+                                        p.clump_wall.c_n_N_s_per_m));
       dt = std::min(dt, critical_step_s(p.tangential_clump_clump.k_s_N_per_m, m_fib / 2, 0));
       dt = std::min(dt, critical_step_s(p.tangential_clump_wall.k_s_N_per_m, m_fib, 0));
       if (have_e) {
         const double m_bc = pair_mass(m_elem, m_fib);
-        dt = std::min(dt, critical_step_s(p.ball_clump.k_num_N_per_m + p.k_core_N_per_m, m_bc, 0));
+        dt = std::min(dt, critical_step_s(p.ball_clump.k_num_N_per_m + p.ball_clump.k_hard_N_per_m, m_bc,
+                                          p.ball_clump.c_n_N_s_per_m));
         dt = std::min(dt, critical_step_s(p.tangential_ball_clump.k_s_N_per_m, pair_mass(mt_elem, m_fib), 0));
       }
     }

@@ -81,7 +81,7 @@ void World::rebuild() {
           if ((X[ba] - XM[bb * M + k]).squaredNorm() < reach * reach)
             out.push_back(pair_key(ba, kFibreBit | uint32_t(bb * M + k)));
       } else {
-        const double reach = 2 * r_f + skin;
+        const double reach = 2 * r_f + config_.sfrscc.clump_clump.paste_film_m + skin;
         const size_t a0 = size_t(ProxyTag::chunk(ta)) * C, a1 = std::min(M, a0 + C);
         const size_t b0 = size_t(ProxyTag::chunk(tb)) * C, b1 = std::min(M, b0 + C);
         for (size_t ka = a0; ka < a1; ++ka)
@@ -105,7 +105,7 @@ void World::rebuild() {
       if (wall.normal.dot(X[e]) - wall.offset_m - elements_.outer_radius_m[e] < skin)
         keys.push_back(pair_key(uint32_t(e), kWallBit | w));
     for (size_t s = 0; s < nf * M; ++s)
-      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f - config_.sfrscc.clump_wall.paste_film_m < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
   }
   std::sort(keys.begin(), keys.end());
 
@@ -250,8 +250,9 @@ void World::evaluate_pairs() {
           const double core_overlap = E.core_radius_m[a] + r_f - dist;
           touching = overlap > 0;
           if (touching) {
+            start_bingham_contact(h, overlap, rate, dt);
             f_n = bingham_normal_force_N(sp.ball_clump, overlap, dt, h.normal_plastic_m);
-            if (core_overlap > 0) f_n += sp.k_core_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
+            if (core_overlap > 0) f_n += sp.ball_clump.k_hard_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
           }
           mu = core_overlap > 0 ? sp.mu_inner : sp.mu_outer;
           tang = &sp.tangential_ball_clump;
@@ -260,18 +261,30 @@ void World::evaluate_pairs() {
           break;
         }
         case PairClass::kClumpClump: {
-          const double overlap = 2 * r_f - dist;  // steel on steel
+          // Paste film between the wires, then steel on steel.
+          const double steel_overlap = 2 * r_f - dist;
+          const double overlap = steel_overlap + sp.clump_clump.paste_film_m;
           touching = overlap > 0;
-          if (touching) f_n = bingham_normal_force_N(sp.clump_clump, overlap, dt, h.normal_plastic_m);
+          if (touching) {
+            start_bingham_contact(h, overlap, rate, dt);
+            f_n = bingham_normal_force_N(sp.clump_clump, overlap, dt, h.normal_plastic_m);
+          }
+          if (steel_overlap > 0) f_n += sp.clump_clump.k_hard_N_per_m * steel_overlap - sp.clump_clump.c_n_N_s_per_m * rate;
           mu = sp.mu_inner;
           tang = &sp.tangential_clump_clump;
           la = lb = 0.5 * dist;
           break;
         }
         case PairClass::kClumpWall: {
-          const double overlap = r_f - dist;
+          // Paste film on the formwork, then steel on the formwork.
+          const double steel_overlap = r_f - dist;
+          const double overlap = steel_overlap + sp.clump_wall.paste_film_m;
           touching = overlap > 0;
-          if (touching) f_n = bingham_normal_force_N(sp.clump_wall, overlap, dt, h.normal_plastic_m);
+          if (touching) {
+            start_bingham_contact(h, overlap, rate, dt);
+            f_n = bingham_normal_force_N(sp.clump_wall, overlap, dt, h.normal_plastic_m);
+          }
+          if (steel_overlap > 0) f_n += sp.clump_wall.k_hard_N_per_m * steel_overlap - sp.clump_wall.c_n_N_s_per_m * rate;
           mu = sp.mu_inner;
           tang = &sp.tangential_clump_wall;
           la = dist;
@@ -300,6 +313,7 @@ void World::evaluate_pairs() {
     P.torque_a_N_m[p] = (-la * n).cross(f_t);
     P.torque_b_N_m[p] = (lb * n).cross(-f_t);
     P.active[p] = 1;
+    h.touching = 1;
     ++active_count;
   }
   stats_.pairs = P.size();

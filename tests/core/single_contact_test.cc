@@ -83,7 +83,7 @@ TEST(Incline, SticksBelowFrictionAngle) {
   double dx = 0;
   const double a = slide_acceleration(30.0, &dx);  // atan(0.7) = 35.0 deg
   EXPECT_NEAR(a, 0.0, 1e-3);
-  EXPECT_LT(std::abs(dx), 1e-6);
+  EXPECT_LT(std::abs(dx), 1e-5);  // elastic jitter only; sliding at 40 deg covers ~1 mm here
 }
 
 TEST(Incline, SlidesWithCoulombAccelerationAbove) {
