@@ -1,1 +1,13 @@
-# layer analysis: filled by its issue
+# Fibre orientation analysis (model.md §4): orientation numbers, tensors per region, angle
+# histograms, the virtual inductive test and the Fig. 7 ellipses. Eigen only: no ROS, GL, HDF5.
+add_library(sfrscc_analysis
+  fibre_set.cc
+  orientation.cc
+  histogram.cc
+  regions.cc
+  inductive.cc
+  ellipse.cc
+  report.cc)
+# Consumers include "analysis/<header>.h".
+target_include_directories(sfrscc_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(sfrscc_analysis PUBLIC Eigen3::Eigen)

@@ -1,92 +1,106 @@
-// sfrscc_cast: runs a cast without any ROS master.
-// This first version pours the concrete elements of the paper's mix (Table 1) into the open
-// 150 mm mould and lets them settle (the element-settling scenario); scenario files, fibres
-// and HDF5 output come with the cast driver.
+// sfrscc_cast: runs a cast without any ROS master (batch runs, sweeps, CI).
+//   sfrscc_cast --scenario FILE --out DIR [--threads N]
+//   sfrscc_cast --restart DIR/cast.h5 [--threads N]      continue an interrupted cast
+// Live progress bar on a terminal, plain periodic lines otherwise. Ctrl-C writes a restart
+// state and closes the cast file; every snapshot written before stays readable.
 #include <omp.h>
+#include <unistd.h>
 
-#include <chrono>
+#include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <string>
 
-#include "core/mix.h"
-#include "core/world.h"
-
-using namespace sfrscc::core;
+#include "apps/cast.h"
 
 namespace {
-void usage() {
-  std::cerr << "usage: sfrscc_cast --out DIR [--mould-mm N] [--seed N] [--max-time-s T]\n";
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+int usage() {
+  std::cerr << "usage: sfrscc_cast --scenario FILE --out DIR [--threads N]\n"
+               "       sfrscc_cast --restart DIR/cast.h5 [--threads N]\n";
+  return 2;
 }
+
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out_dir;
-  double mould_m = 0.15, max_time_s = 4.0;
-  uint64_t seed = 1;
+  using namespace sfrscc;
+  std::string scenario_path, out_dir, restart_path;
+  int threads = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--out") out_dir = value();
-    else if (a == "--mould-mm") mould_m = std::stod(value()) * 1e-3;
-    else if (a == "--seed") seed = std::stoull(value());
-    else if (a == "--max-time-s") max_time_s = std::stod(value());
-    else {
-      usage();
-      return 2;
-    }
+    if (i + 1 >= argc) return usage();
+    if (a == "--scenario") scenario_path = argv[++i];
+    else if (a == "--out") out_dir = argv[++i];
+    else if (a == "--restart") restart_path = argv[++i];
+    else if (a == "--threads") threads = std::atoi(argv[++i]);
+    else return usage();
   }
-  if (out_dir.empty()) {
-    usage();
-    return 2;
-  }
-  std::filesystem::create_directories(out_dir);
+  if (restart_path.empty() && (scenario_path.empty() || out_dir.empty())) return usage();
   try {
-    MixDesign mix;
-    Rng rng(seed);
-    const double volume = mould_m * mould_m * mould_m;
-    ElementSet set = generate_elements(ElementGradation::from_mix(mix, 3.0e-3), volume,
-                                       mix.non_fibre_kg_per_m3() * volume, rng);
-    std::cout << "elements: " << set.size() << " (gravel 10-20 mm: " << set.count_per_fraction[0]
-              << ", sand 5-10 mm: " << set.count_per_fraction[1] << "), element density "
-              << set.density_kg_per_m3 << " kg/m^3 (scaled so the elements carry the mix's "
-              << mix.non_fibre_kg_per_m3() << " kg/m^3)\n";
-    const auto x = place_spheres(set.outer_radius_m, Vec3(0, 0, 0), Vec3(mould_m, mould_m, 3.0 * mould_m), rng);
-    World w(WorldConfig{});
-    w.set_walls(open_box_walls(Vec3::Constant(mould_m)));
-    for (size_t i = 0; i < set.size(); ++i) w.add_element(x[i], set.core_radius_m[i], set.outer_radius_m[i], set.mass_kg[i]);
-    w.set_time_step(w.stable_time_step_s());
-    std::cout << "time step " << w.time_step_s() << " s, threads " << omp_get_max_threads() << "\n";
-    const auto t0 = std::chrono::steady_clock::now();
-    while (w.time_s() < max_time_s) {
-      w.step(int(0.05 / w.time_step_s()));
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("t = %.2f s  KE = %.3e J  contacts %zu  %.0f steps/s\n", w.time_s(), w.kinetic_energy_J(),
-                  w.stats().contacts, w.step_count() / wall);
-      std::fflush(stdout);
-      if (w.time_s() > 0.5 && w.kinetic_energy_J() < 1e-5) break;
+    io::Scenario scenario;
+    std::string yaml;
+    if (!restart_path.empty()) {
+      // The cast file carries its resolved scenario: continue with exactly that.
+      io::CastFileReader reader(restart_path);
+      if (!reader.has_restart()) throw std::runtime_error(restart_path + ": no restart state to continue from");
+      yaml = reader.scenario_text();
+      scenario = io::parse_scenario(yaml, restart_path + ":/scenario");
+      out_dir = std::filesystem::path(restart_path).parent_path().string();
+      if (out_dir.empty()) out_dir = ".";
+    } else {
+      scenario = io::load_scenario(scenario_path);
+      yaml = io::to_yaml(scenario);
     }
-    const std::string csv = out_dir + "/elements.csv";
-    std::ofstream f(csv);
-    f << "# x_m,y_m,z_m,core_radius_m,outer_radius_m,mass_kg\n";
-    f.precision(17);
-    const auto& E = w.elements();
-    for (size_t i = 0; i < E.size(); ++i)
-      f << E.position_m[i].x() << ',' << E.position_m[i].y() << ',' << E.position_m[i].z() << ','
-        << E.core_radius_m[i] << ',' << E.outer_radius_m[i] << ',' << E.mass_kg[i] << '\n';
-    std::cout << "settled at t = " << w.time_s() << " s; final state written to " << csv << "\n";
+    if (threads < 0) threads = scenario.threads;
+    if (threads > 0) omp_set_num_threads(threads);
+    apps::Cast cast(scenario, yaml);
+    std::cout << "scenario " << scenario.name << ": " << cast.element_set().size() << " elements ("
+              << cast.element_set().count_per_fraction.size() << " core fractions, element density "
+              << cast.element_set().density_kg_per_m3 << " kg/m^3, scaled to the mix), " << cast.fibre_count_total()
+              << " fibres, dt " << cast.time_step_s() << " s, " << omp_get_max_threads() << " threads\n";
+    const bool tty = isatty(STDOUT_FILENO);
+    const auto t_start = std::chrono::steady_clock::now();
+    const double t_sim0 = 0;
+    apps::RunOptions opt;
+    opt.out_dir = out_dir;
+    opt.resume = !restart_path.empty();
+    opt.progress_period_s = tty ? 0.25 : 5.0;
+    opt.on_progress = [&](const apps::Cast& c) {
+      const apps::CastProgress p = c.progress();
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      const double rate = wall > 0 ? (p.time_s - t_sim0) / wall : 0;  // sim s per wall s
+      const double eta = rate > 0 ? (c.end_time_s() - p.time_s) / rate : -1;
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "%-8s t=%6.3f s poured %5.1f %%  KE %.2e J  %zu el %zu fib  %zu contacts  %.0f steps/s  ETA<=%.0f s",
+                    apps::phase_name(p.phase), p.time_s, 100 * p.poured_fraction, p.kinetic_energy_J, p.elements, p.fibres,
+                    p.contacts, wall > 0 ? (p.step) / wall : 0.0, eta);
+      if (tty) std::printf("\r\033[K%s", line);
+      else std::printf("%s\n", line);
+      std::fflush(stdout);
+    };
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const apps::RunResult r = apps::run_cast(cast, opt, &g_stop);
+    if (tty) std::printf("\n");
+    std::cout << (r.interrupted ? "interrupted" : "done") << " at t = " << cast.world().time_s() << " s after "
+              << r.steps << " steps in " << r.wall_time_s << " s wall (" << r.steps / std::max(r.wall_time_s, 1e-9)
+              << " steps/s)\n";
+    if (!r.interrupted && cast.world().fibres().size() > 0)
+      std::cout << apps::orientation_table(analysis::analyse_orientation(cast.fibre_set(), cast.analysis_options()),
+                                           scenario.output.experimental);
+    std::cout << "cast file: " << r.h5_path << "\n";
+    if (!r.xdmf_path.empty()) std::cout << "ParaView:  " << r.xdmf_path << "\n";
+    for (const auto& img : r.images) std::cout << "image:     " << img << "\n";
+    if (r.interrupted) std::cout << "continue with: sfrscc_cast --restart " << r.h5_path << "\n";
+    return r.interrupted ? 130 : 0;
   } catch (const std::exception& e) {
     std::cerr << "sfrscc_cast: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }

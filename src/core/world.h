@@ -119,16 +119,20 @@ class World {
   // Call after moving bodies by hand: positions changed, pair list and forces must be rebuilt.
   void invalidate();
 
-  // Contact list as flat arrays (restart state): key (a<<32|b), class, shear force, plastic, bridge.
+  // Contact list as flat arrays (restart state): key (a<<32|b), shear force, slider, flags.
   struct ContactState {
     std::vector<uint64_t> key;
     std::vector<double> shear_force_N;  // 3 per contact
     std::vector<double> plastic_m;
-    std::vector<uint8_t> bridge;
+    std::vector<uint8_t> flags;  // bit 0: bridge, bit 1: touching
   };
   ContactState contact_state() const;
   void set_contact_state(const ContactState& s);
   void set_clock(double time_s, int64_t step) { time_s_ = time_s; step_count_ = step; }
+  // The body forces and torques set by hand are those of the current state (a restart): the
+  // next step starts from them instead of re-evaluating the contacts, which would advance the
+  // contact histories a second time.
+  void adopt_forces() { forces_valid_ = true; }
 
   // Sphere ids (pair keys): elements are their index; fibre members set this bit; walls too.
   static constexpr uint32_t kFibreBit = 0x80000000u;

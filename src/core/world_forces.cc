@@ -382,7 +382,7 @@ World::ContactState World::contact_state() const {
     s.key.push_back(P.key[p]);
     for (int i = 0; i < 3; ++i) s.shear_force_N.push_back(P.hist[p].shear_force_N[i]);
     s.plastic_m.push_back(P.hist[p].normal_plastic_m);
-    s.bridge.push_back(P.hist[p].bridge);
+    s.flags.push_back(uint8_t(P.hist[p].bridge | (P.hist[p].touching << 1)));
   }
   return s;
 }
@@ -394,7 +394,8 @@ void World::set_contact_state(const ContactState& s) {
     prev.key[p] = s.key[p];
     prev.hist[p].shear_force_N = Vec3(s.shear_force_N[3 * p], s.shear_force_N[3 * p + 1], s.shear_force_N[3 * p + 2]);
     prev.hist[p].normal_plastic_m = s.plastic_m[p];
-    prev.hist[p].bridge = s.bridge[p];
+    prev.hist[p].bridge = s.flags[p] & 1;
+    prev.hist[p].touching = (s.flags[p] >> 1) & 1;
   }
   *pairs_ = std::move(prev);
   // Rebuild at the restored positions: the merge carries these histories into the new list.

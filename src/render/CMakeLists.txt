@@ -1,1 +1,15 @@
-# layer render: filled by its issue
+# Off-screen images (interfaces.md "Images"): OSMesa (llvmpipe, no display), FreeType text,
+# libpng files. Fig. 7 ellipse views and the Fig. 6 3D fibre view.
+add_library(sfrscc_render
+  image.cc
+  mesh.cc
+  gl_context.cc
+  text.cc
+  camera.cc
+  renderer.cc
+  views.cc)
+target_include_directories(sfrscc_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# OSMesa exports all of GL (toolchain.md): link it alone, no libGL.
+target_link_libraries(sfrscc_render
+  PUBLIC sfrscc_analysis Eigen3::Eigen
+  PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)

@@ -1,0 +1,578 @@
+#include "apps/cast.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "core/fibre_geometry.h"
+#include "core/placement.h"
+#include "render/renderer.h"
+#include "render/views.h"
+
+namespace sfrscc::apps {
+
+using core::Quat;
+using core::Vec3;
+
+const char* phase_name(CastPhase p) {
+  switch (p) {
+    case CastPhase::kFilling: return "filling";
+    case CastPhase::kFlowing: return "flowing";
+    case CastPhase::kSettled: return "settled";
+    case CastPhase::kDone: return "done";
+  }
+  return "?";
+}
+
+namespace {
+
+core::KelvinParams kelvin_from(const io::KelvinSection& k, double m_eff_kg) {
+  if (k.form == io::KelvinForm::kContactTime) return core::kelvin_from_restitution(m_eff_kg, k.contact_time_s, k.restitution);
+  return {k.k_n_N_per_m, k.c_n_N_s_per_m};
+}
+core::BinghamParams bingham_from(const io::BinghamSection& b) {
+  return {b.bond_n_N, b.c_n_N_s_per_m, b.k_num_N_per_m, b.tension_fraction, b.paste_film_m, b.k_hard_N_per_m};
+}
+core::BinghamHookeParams bh_from(const io::BinghamHookeSection& t) { return {t.k_s_N_per_m, t.c_s_N_s_per_m, t.bond_s_N}; }
+
+}  // namespace
+
+core::WorldConfig world_config_from(const io::Scenario& s, double m_mean) {
+  core::WorldConfig cfg;
+  const auto& c = s.contact;
+  if (c.model == io::ContactModel::kLinearHooke) {
+    cfg.model = core::ContactModel::kLinearHooke;
+    cfg.hooke.k_n_N_per_m = c.linear_hooke.k_n_N_per_m;
+    cfg.hooke.k_t_N_per_m = c.linear_hooke.k_t_N_per_m;
+    cfg.hooke.mu = c.linear_hooke.mu;
+    for (int i = 0; i < 5; ++i) cfg.hooke.c_n_N_s_per_m[i] = c.linear_hooke.c_n_N_s_per_m[i];
+    return cfg;
+  }
+  auto& p = cfg.sfrscc;
+  // Kelvin from a contact time and restitution uses the mean element's effective mass:
+  // m/2 for a pair of elements, m against the formwork (model.md §2).
+  p.ball_ball.kelvin = kelvin_from(c.ball_ball.kelvin, 0.5 * m_mean);
+  p.ball_ball.k_aggregate_N_per_m = c.ball_ball.k_aggregate_N_per_m;
+  p.ball_ball.bridge_yield_stress_Pa = c.ball_ball.bridge_yield_stress_Pa;
+  p.ball_ball.bridge_volume_fraction = c.ball_ball.bridge_volume_fraction;
+  p.ball_ball.bridge_peak_force_N = c.ball_ball.bridge_peak_force_N;
+  p.ball_ball.bridge_tail_ratio = c.ball_ball.bridge_tail_ratio;
+  p.ball_ball.bridge_plateau_fraction = c.ball_ball.bridge_plateau_fraction;
+  p.ball_ball.bridge_tail_start_fraction = c.ball_ball.bridge_tail_start_fraction;
+  p.ball_wall = kelvin_from(c.ball_wall, m_mean);
+  p.ball_clump = bingham_from(c.ball_clump);
+  p.clump_clump = bingham_from(c.clump_clump);
+  p.clump_wall = bingham_from(c.clump_wall);
+  p.tangential_ball_ball = bh_from(c.tangential_ball_ball);
+  p.tangential_ball_clump = bh_from(c.tangential_ball_clump);
+  p.tangential_clump_clump = bh_from(c.tangential_clump_clump);
+  p.tangential_ball_wall = bh_from(c.tangential_ball_wall);
+  p.tangential_clump_wall = bh_from(c.tangential_clump_wall);
+  p.mu_inner = c.mu_inner;
+  p.mu_outer = c.mu_outer;
+  if (c.paste_yield_stress_Pa) p.ball_ball.bridge_yield_stress_Pa = *c.paste_yield_stress_Pa;
+  return cfg;
+}
+
+core::FibreShape fibre_shape_from(const io::FibreSection& f) {
+  core::FibreShape s;
+  s.kind = f.shape == io::FibreShape::kStraight ? core::FibreShape::Kind::kStraight : core::FibreShape::Kind::kHooked4D;
+  s.length_m = f.length_m;
+  s.diameter_m = f.diameter_m;
+  s.sphere_count = f.spheres;
+  s.steel_density_kg_per_m3 = f.steel_density_kg_per_m3;
+  s.bend_angle_deg = f.hook.bend_angle_rad * 180.0 / core::kPi;
+  s.hook_segments_m = f.hook.segments_m;
+  return s;
+}
+
+Cast::Cast(const io::Scenario& s, const std::string& yaml) : scenario_(s), scenario_yaml_(yaml), rng_(s.seed) {
+  const Vec3 size(s.formwork.size_m[0], s.formwork.size_m[1], s.formwork.size_m[2]);
+  const double volume = size.prod();
+  pour_volume_m3_ = s.inlet.pour_volume_m3.value_or(volume);
+  // Elements of the gradation, for the poured volume.
+  core::ElementGradation g;
+  g.paste_layer_m = s.gradation.paste_layer_m;
+  for (const auto& f : s.gradation.fractions)
+    g.fractions.push_back({f.name, f.d_min_m, f.d_max_m, s.mix.component_kg_per_m3(f.mix_component), f.density_kg_per_m3,
+                           f.distribution == io::SizeDistribution::kMassUniform ? core::CoreFraction::Distribution::kMassUniform
+                                                                                : core::CoreFraction::Distribution::kNumberUniform});
+  const double non_fibre = s.mix.total_kg_per_m3() - s.mix.fibres_kg_per_m3;
+  elements_ = core::generate_elements(g, pour_volume_m3_, non_fibre * pour_volume_m3_, rng_);
+  if (!s.gradation.scale_density_to_mix) {
+    // Unscaled: the cores' own density over the whole element (a lighter, drier concrete).
+    double core_mass = 0;
+    for (size_t i = 0; i < elements_.size(); ++i) core_mass += 2650.0 * 4.0 / 3.0 * core::kPi * std::pow(elements_.core_radius_m[i], 3);
+    const double scale = core_mass / elements_.total_mass_kg;
+    for (auto& m : elements_.mass_kg) m *= scale;
+    elements_.total_mass_kg = core_mass;
+    elements_.density_kg_per_m3 *= scale;
+  }
+  double m_mean = elements_.total_mass_kg / double(elements_.size());
+  world_ = std::make_unique<core::World>(world_config_from(s, m_mean));
+  world_->set_walls(s.formwork.open_top ? core::open_box_walls(size) : core::closed_box_walls(size));
+  fibre_geometry_ = core::FibreGeometry::build(fibre_shape_from(s.fibre));
+  world_->set_fibre_geometry(fibre_geometry_);
+  fibre_total_ = s.fibre.count ? int(*s.fibre.count)
+                               : (s.fibre.count_convention == io::FibreCountConvention::kStraightWire
+                                      ? core::fibre_count_for_dosage(s.mix.fibres_kg_per_m3, pour_volume_m3_, fibre_geometry_)
+                                      : int(std::lround(s.mix.fibres_kg_per_m3 * pour_volume_m3_ / fibre_geometry_.mass_kg)));
+  // Pour order: sizes mixed (a batch of fresh concrete is not sorted by size).
+  pour_order_.resize(elements_.size());
+  for (size_t i = 0; i < pour_order_.size(); ++i) pour_order_[i] = uint32_t(i);
+  for (size_t i = pour_order_.size(); i > 1; --i) std::swap(pour_order_[i - 1], pour_order_[size_t(rng_.next() % i)]);
+  // The time step: the scenario's, checked against the limit for the bodies to come (the
+  // lightest element and the fibre), or the limit itself.
+  {
+    core::World probe(world_->config());
+    const size_t lightest = size_t(std::min_element(elements_.mass_kg.begin(), elements_.mass_kg.end()) - elements_.mass_kg.begin());
+    probe.add_element(Vec3::Zero(), elements_.core_radius_m[lightest], elements_.outer_radius_m[lightest], elements_.mass_kg[lightest]);
+    if (fibre_total_ > 0) {
+      probe.set_fibre_geometry(fibre_geometry_);
+      probe.add_fibre(Vec3::Ones(), Quat::Identity());
+    }
+    const double limit = probe.stable_time_step_s();
+    const double dt = s.time.dt_s.value_or(limit);
+    if (dt > limit) {
+      std::ostringstream msg;
+      msg << "scenario " << s.name << ": time.dt_s = " << dt << " s is above the stable limit " << limit << " s";
+      throw std::invalid_argument(msg.str());
+    }
+    dt_s_ = dt;
+  }
+}
+
+Cast::~Cast() = default;
+
+analysis::Box Cast::box() const {
+  analysis::Box b;
+  b.min_m = Vec3::Zero();
+  b.max_m = Vec3(scenario_.formwork.size_m[0], scenario_.formwork.size_m[1], scenario_.formwork.size_m[2]);
+  return b;
+}
+
+analysis::AnalysisOptions Cast::analysis_options() const {
+  analysis::AnalysisOptions o;
+  o.box = box();
+  o.field.grid = {scenario_.output.grid[0], scenario_.output.grid[1], scenario_.output.grid[2]};
+  return o;
+}
+
+namespace {
+// Poured volume at time t under the schedule: rate r0 from 0, then each step's rate from its time.
+double poured_volume_m3(const io::InletSection& in, double t) {
+  double v = 0, t0 = 0, rate = in.flow_rate_m3_per_s;
+  for (const auto& st : in.schedule) {
+    if (st.time_s >= t) break;
+    v += rate * (st.time_s - t0);
+    t0 = st.time_s;
+    rate = st.rate_m3_per_s;
+  }
+  return v + rate * (t - t0);
+}
+}  // namespace
+
+bool Cast::try_spawn_element(size_t idx) {
+  const auto& in = scenario_.inlet;
+  const double R = elements_.outer_radius_m[idx];
+  const double r_in = std::max(in.radius_m - R, 0.0);
+  const auto& E = world_->elements();
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    // Uniform over the inlet disc, in a band one gravel diameter high above the inlet.
+    const double rr = r_in * std::sqrt(rng_.uniform()), phi = rng_.uniform(0, 2 * core::kPi);
+    const Vec3 x(in.centre_m[0] + rr * std::cos(phi), in.centre_m[1] + rr * std::sin(phi), in.height_m + R + rng_.uniform(0, 0.02));
+    bool free = true;
+    for (size_t e = 0; e < E.size() && free; ++e)
+      if ((E.position_m[e] - x).squaredNorm() < std::pow(E.outer_radius_m[e] + R, 2)) free = false;
+    const auto& F = world_->fibres();
+    for (size_t s = 0; s < F.member_position_m.size() && free; ++s)
+      if ((F.member_position_m[s] - x).squaredNorm() < std::pow(elements_.core_radius_m[idx] + fibre_geometry_.sphere_radius_m, 2)) free = false;
+    if (!free) continue;
+    // Leaves the inlet at the mean exit speed of the stream (capped: a free jet, not a gun).
+    const double v_exit = std::min(in.flow_rate_m3_per_s / (core::kPi * in.radius_m * in.radius_m), 1.0);
+    world_->add_element(x, elements_.core_radius_m[idx], elements_.outer_radius_m[idx], elements_.mass_kg[idx], Vec3(0, 0, -v_exit));
+    return true;
+  }
+  return false;
+}
+
+bool Cast::try_spawn_fibre() {
+  const auto& in = scenario_.inlet;
+  const double half = std::max(in.radius_m, 0.5 * fibre_geometry_.bounding_radius_m * 2 + 1e-3);
+  const Vec3 lo(in.centre_m[0] - half, in.centre_m[1] - half, in.height_m);
+  const Vec3 hi(in.centre_m[0] + half, in.centre_m[1] + half, in.height_m + 2 * fibre_geometry_.bounding_radius_m + 0.02);
+  const auto& E = world_->elements();
+  const auto& F = world_->fibres();
+  const double r_f = fibre_geometry_.sphere_radius_m;
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    const Quat q = rng_.rotation();
+    const Vec3 c(rng_.uniform(lo.x(), hi.x()), rng_.uniform(lo.y(), hi.y()), rng_.uniform(lo.z(), hi.z()));
+    const core::Mat3 R = q.toRotationMatrix();
+    bool free = true;
+    for (const auto& m : fibre_geometry_.member_m) {
+      const Vec3 x = c + R * m;
+      for (int a = 0; a < 2 && free; ++a)
+        if (x[a] - r_f < 0 || x[a] + r_f > scenario_.formwork.size_m[a]) free = false;
+      for (size_t e = 0; e < E.size() && free; ++e)
+        if (E.position_m[e].z() > in.height_m - 0.05 &&
+            (E.position_m[e] - x).squaredNorm() < std::pow(E.core_radius_m[e] + r_f, 2))
+          free = false;
+      if (!free) break;
+    }
+    for (size_t f = 0; f < F.size() && free; ++f) {
+      if ((F.position_m[f] - c).norm() > 2 * fibre_geometry_.bounding_radius_m) continue;
+      const size_t M = fibre_geometry_.member_m.size();
+      for (size_t k = 0; k < M && free; ++k)
+        for (const auto& m : fibre_geometry_.member_m)
+          if ((F.member_position_m[f * M + k] - (c + R * m)).squaredNorm() < 4 * r_f * r_f) {
+            free = false;
+            break;
+          }
+    }
+    if (!free) continue;
+    const double v_exit = std::min(in.flow_rate_m3_per_s / (core::kPi * in.radius_m * in.radius_m), 1.0);
+    world_->add_fibre(c, q, Vec3(0, 0, -v_exit));
+    return true;
+  }
+  return false;
+}
+
+void Cast::pour(double t) {
+  const double target = std::min(poured_volume_m3(scenario_.inlet, t), pour_volume_m3_);
+  // Each element stands for its mass share of the poured volume; fibres follow in proportion.
+  while (elements_poured_ < pour_order_.size()) {
+    const double share = pour_volume_m3_ * double(elements_poured_ + 1) / double(pour_order_.size());
+    if (share > target + 1e-15) break;
+    if (!try_spawn_element(pour_order_[elements_poured_])) break;  // inlet congested: next time
+    ++elements_poured_;
+  }
+  while (fibres_poured_ < fibre_total_ &&
+         double(fibres_poured_ + 1) * double(pour_order_.size()) <= double(elements_poured_) * fibre_total_ + 1e-9) {
+    if (!try_spawn_fibre()) break;
+    ++fibres_poured_;
+  }
+}
+
+void Cast::update_phase() {
+  const bool poured = elements_poured_ == pour_order_.size() && fibres_poured_ == fibre_total_;
+  const double t = world_->time_s();
+  if (!poured) {
+    phase_ = CastPhase::kFilling;
+  } else if (world_->kinetic_energy_J() < scenario_.time.settle_kinetic_energy_J) {
+    if (settled_since_s_ < 0) settled_since_s_ = t;
+    // Settled when the energy stayed low for the hold time (not a fixed end time only).
+    if (t - settled_since_s_ >= scenario_.time.settle_hold_s) phase_ = CastPhase::kSettled;
+    else if (phase_ == CastPhase::kFilling) phase_ = CastPhase::kFlowing;
+  } else {
+    settled_since_s_ = -1;
+    phase_ = CastPhase::kFlowing;
+  }
+  if (phase_ == CastPhase::kSettled || t >= scenario_.time.max_time_s - 0.5 * world_->time_step_s()) phase_ = CastPhase::kDone;
+}
+
+int64_t Cast::pour_every_steps() const {
+  // Pour and phase checks every millisecond of cast (at most): a smooth stream.
+  return std::max<int64_t>(1, int64_t(1e-3 / dt_s_));
+}
+
+void Cast::advance(int64_t steps) {
+  if (!(world_->time_step_s() > 0)) world_->set_time_step(dt_s_);
+  const int64_t every = pour_every_steps();
+  while (steps > 0 && !done()) {
+    const bool aligned = world_->step_count() % every == 0;
+    if (aligned && phase_ == CastPhase::kFilling) pour(world_->time_s());
+    const int64_t n = std::min(every - world_->step_count() % every, steps);
+    world_->step(int(n));
+    steps -= n;
+    if (world_->step_count() % every == 0) update_phase();
+  }
+}
+
+CastProgress Cast::progress() const {
+  CastProgress p;
+  p.phase = phase_;
+  p.time_s = world_->time_s();
+  p.step = world_->step_count();
+  double poured = 0;
+  for (size_t i = 0; i < elements_poured_; ++i) poured += elements_.mass_kg[pour_order_[i]];
+  p.poured_fraction = poured / elements_.total_mass_kg;
+  p.kinetic_energy_J = world_->kinetic_energy_J();
+  p.max_speed_m_per_s = world_->max_speed_m_per_s();
+  p.contacts = world_->stats().contacts;
+  p.elements = world_->elements().size();
+  p.fibres = world_->fibres().size();
+  return p;
+}
+
+analysis::FibreSet Cast::fibre_set() const {
+  analysis::FibreSet s;
+  const auto& F = world_->fibres();
+  s.shaft_length_m = scenario_.fibre.length_m;
+  for (size_t f = 0; f < F.size(); ++f) {
+    s.centroid_m.push_back(F.position_m[f]);
+    s.direction.push_back(world_->fibre_direction(uint32_t(f)));
+    std::vector<Vec3> line;
+    for (const auto& p : fibre_geometry_.centreline_m) line.push_back(F.position_m[f] + F.orientation[f] * p);
+    s.centreline_m.push_back(std::move(line));
+  }
+  return s;
+}
+
+namespace {
+
+io::Array vec3_array(const std::vector<Vec3>& v, const std::string& units) {
+  io::Array a{{uint64_t(v.size()), 3}, {}, units};
+  a.data.reserve(3 * v.size());
+  for (const auto& x : v) a.data.insert(a.data.end(), {x.x(), x.y(), x.z()});
+  return a;
+}
+io::Array scalar_array(const std::vector<double>& v, const std::string& units) { return {{uint64_t(v.size())}, v, units}; }
+template <size_t N>
+io::Array fixed_array(const std::array<double, N>& v, std::vector<uint64_t> shape) {
+  return {std::move(shape), std::vector<double>(v.begin(), v.end()), "1"};
+}
+
+}  // namespace
+
+io::Snapshot Cast::snapshot() const {
+  io::Snapshot s;
+  s.time_s = world_->time_s();
+  s.step = world_->step_count();
+  const auto& E = world_->elements();
+  const auto& F = world_->fibres();
+  s.arrays[io::cast_paths::kElementPosition] = vec3_array(E.position_m, "m");
+  s.arrays[io::cast_paths::kElementVelocity] = vec3_array(E.velocity_m_per_s, "m/s");
+  s.arrays[io::cast_paths::kElementCoreRadius] = scalar_array(E.core_radius_m, "m");
+  s.arrays[io::cast_paths::kElementOuterRadius] = scalar_array(E.outer_radius_m, "m");
+  s.arrays[io::cast_paths::kFibreCentroid] = vec3_array(F.position_m, "m");
+  s.arrays[io::cast_paths::kFibreVelocity] = vec3_array(F.velocity_m_per_s, "m/s");
+  io::Array q{{uint64_t(F.size()), 4}, {}, "1"};
+  std::vector<Vec3> p;
+  for (size_t f = 0; f < F.size(); ++f) {
+    const Quat& o = F.orientation[f];
+    q.data.insert(q.data.end(), {o.w(), o.x(), o.y(), o.z()});
+    p.push_back(world_->fibre_direction(uint32_t(f)));
+  }
+  s.arrays[io::cast_paths::kFibreQuaternion] = q;
+  s.arrays[io::cast_paths::kFibreDirection] = vec3_array(p, "1");
+  if (F.size() > 0) {
+    const analysis::OrientationSummary o = analysis::summarise(analysis::analyse_orientation(fibre_set(), analysis_options()));
+    const uint64_t R = o.region_fibre_count.size();
+    s.arrays["orientation/eta_direct"] = fixed_array(o.eta_direct, {3});
+    s.arrays["orientation/alpha_inductive"] = fixed_array(o.alpha_inductive, {3});
+    s.arrays["orientation/eta_inductive"] = fixed_array(o.eta_inductive, {3});
+    s.arrays["orientation/tensor"] = fixed_array(o.tensor, {3, 3});
+    s.arrays["orientation/region_bounds"] = {{R, 6}, o.region_bounds_m, "m"};
+    s.arrays["orientation/region_fibre_count"] = {{R}, std::vector<double>(o.region_fibre_count.begin(), o.region_fibre_count.end()), "1"};
+    s.arrays["orientation/region_eta"] = {{R, 3}, o.region_eta, "1"};
+    s.arrays["orientation/region_tensor"] = {{R, 3, 3}, o.region_tensor, "1"};
+    s.arrays["orientation/region_eigenvalues"] = {{R, 3}, o.region_eigenvalues, "1"};
+    s.arrays["orientation/region_eigenvectors"] = {{R, 3, 3}, o.region_eigenvectors, "1"};
+  }
+  return s;
+}
+
+io::Metadata Cast::metadata() const {
+  io::Metadata m;
+  m["element_count"] = double(elements_.size());
+  m["element_density_kg_per_m3"] = elements_.density_kg_per_m3;
+  m["element_density_note"] =
+      std::string("element density scaled so that the elements carry the mix's non-fibre mass (shells hold far less "
+                  "volume than the real mortar)");
+  m["fibre_count"] = double(fibre_total_);
+  m["fibre_mass_kg"] = fibre_geometry_.mass_kg;
+  m["fibre_count_convention"] = std::string(scenario_.fibre.count_convention == io::FibreCountConvention::kStraightWire
+                                                ? "straight_wire" : "developed_length");
+  m["time_step_s"] = dt_s_;
+  m["frame"] = std::string("formwork: origin at a bottom corner of the mould, z up (pouring face up)");
+  return m;
+}
+
+io::RestartState Cast::restart_state() const {
+  io::RestartState r;
+  const auto& E = world_->elements();
+  const auto& F = world_->fibres();
+  auto flat = [](const std::vector<Vec3>& v) {
+    std::vector<double> out;
+    for (const auto& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
+    return out;
+  };
+  r.f64["elements_position"] = flat(E.position_m);
+  r.f64["elements_velocity"] = flat(E.velocity_m_per_s);
+  r.f64["elements_angular_velocity"] = flat(E.angular_velocity_rad_per_s);
+  r.f64["elements_force"] = flat(E.force_N);
+  r.f64["elements_torque"] = flat(E.torque_N_m);
+  r.f64["fibres_position"] = flat(F.position_m);
+  r.f64["fibres_velocity"] = flat(F.velocity_m_per_s);
+  r.f64["fibres_angular_momentum"] = flat(F.angular_momentum_N_m_s);
+  r.f64["fibres_force"] = flat(F.force_N);
+  r.f64["fibres_torque"] = flat(F.torque_N_m);
+  std::vector<double> q;
+  for (const auto& o : F.orientation) q.insert(q.end(), {o.w(), o.x(), o.y(), o.z()});
+  r.f64["fibres_orientation"] = q;
+  const auto c = world_->contact_state();
+  r.u64["contacts_key"] = c.key;
+  r.f64["contacts_shear_force"] = c.shear_force_N;
+  r.f64["contacts_plastic"] = c.plastic_m;
+  r.u64["contacts_flags"] = std::vector<uint64_t>(c.flags.begin(), c.flags.end());
+  r.f64["clock_time_s"] = {world_->time_s()};
+  r.i64["clock_step"] = {world_->step_count()};
+  r.f64["pour_settled_since_s"] = {settled_since_s_};
+  r.i64["pour_elements_poured"] = {int64_t(elements_poured_)};
+  r.i64["pour_fibres_poured"] = {fibres_poured_};
+  r.i64["pour_phase"] = {int64_t(phase_)};
+  r.i64["pour_order"] = std::vector<int64_t>(pour_order_.begin(), pour_order_.end());
+  const auto st = rng_.state();
+  r.u64["rng_state"] = std::vector<uint64_t>(st.begin(), st.end());
+  return r;
+}
+
+void Cast::restore(const io::RestartState& r) {
+  if (world_->elements().size() || world_->fibres().size()) throw std::logic_error("restore into a fresh cast only");
+  auto f64 = [&](const std::string& k) -> const std::vector<double>& {
+    auto it = r.f64.find(k);
+    if (it == r.f64.end()) throw std::runtime_error("restart state lacks " + k);
+    return it->second;
+  };
+  auto v3 = [](const std::vector<double>& d, size_t i) { return Vec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]); };
+  const int64_t n_poured = r.i64.at("pour_elements_poured").at(0);
+  const auto& order = r.i64.at("pour_order");
+  for (size_t i = 0; i < order.size(); ++i) pour_order_[i] = uint32_t(order[i]);
+  // Elements enter the world in pour order, so index e of the world is pour_order_[e].
+  const auto& ep = f64("elements_position");
+  const size_t ne = ep.size() / 3;
+  if (ne != size_t(n_poured)) throw std::runtime_error("restart state: element count does not match the pour state");
+  for (size_t e = 0; e < ne; ++e) {
+    const uint32_t idx = pour_order_[e];
+    world_->add_element(v3(ep, e), elements_.core_radius_m[idx], elements_.outer_radius_m[idx], elements_.mass_kg[idx],
+                        v3(f64("elements_velocity"), e));
+  }
+  const auto& fp = f64("fibres_position");
+  const auto& fq = f64("fibres_orientation");
+  for (size_t f = 0; f < fp.size() / 3; ++f)
+    world_->add_fibre(v3(fp, f), Quat(fq[4 * f], fq[4 * f + 1], fq[4 * f + 2], fq[4 * f + 3]), v3(f64("fibres_velocity"), f),
+                      v3(f64("fibres_angular_momentum"), f));
+  auto& E = world_->elements();
+  for (size_t e = 0; e < ne; ++e) {
+    E.angular_velocity_rad_per_s[e] = v3(f64("elements_angular_velocity"), e);
+    E.force_N[e] = v3(f64("elements_force"), e);
+    E.torque_N_m[e] = v3(f64("elements_torque"), e);
+  }
+  auto& F = world_->fibres();
+  for (size_t f = 0; f < F.size(); ++f) {
+    // Quaternions are stored exactly as integrated (no renormalisation on the way back).
+    F.orientation[f] = Quat(fq[4 * f], fq[4 * f + 1], fq[4 * f + 2], fq[4 * f + 3]);
+    F.force_N[f] = v3(f64("fibres_force"), f);
+    F.torque_N_m[f] = v3(f64("fibres_torque"), f);
+  }
+  core::World::ContactState c;
+  c.key = r.u64.at("contacts_key");
+  c.shear_force_N = f64("contacts_shear_force");
+  c.plastic_m = f64("contacts_plastic");
+  for (uint64_t x : r.u64.at("contacts_flags")) c.flags.push_back(uint8_t(x));
+  world_->set_time_step(dt_s_);
+  world_->set_clock(f64("clock_time_s").at(0), r.i64.at("clock_step").at(0));
+  world_->set_contact_state(c);
+  world_->adopt_forces();
+  settled_since_s_ = f64("pour_settled_since_s").at(0);
+  elements_poured_ = size_t(n_poured);
+  fibres_poured_ = int(r.i64.at("pour_fibres_poured").at(0));
+  phase_ = CastPhase(r.i64.at("pour_phase").at(0));
+  const auto& st = r.u64.at("rng_state");
+  rng_.set_state({st.at(0), st.at(1), st.at(2), st.at(3)});
+}
+
+std::vector<std::string> write_images(const std::string& out_dir, const analysis::FibreSet& fibres,
+                                      const analysis::AnalysisOptions& options, int size_px,
+                                      const std::optional<io::ExperimentalEta>& exp, const std::string& title) {
+  render::Renderer renderer(size_px, size_px);
+  std::optional<Eigen::Vector3d> eta;
+  if (exp) eta = Eigen::Vector3d(exp->eta_x, exp->eta_y, exp->eta_z);
+  const render::ViewPaths v = render::write_views(renderer, out_dir, fibres, options.box, options.field.grid, eta, title);
+  return {v.top.string(), v.side.string(), v.fibres.string()};
+}
+
+std::string orientation_table(const analysis::OrientationReport& r, const std::optional<io::ExperimentalEta>& exp) {
+  std::ostringstream t;
+  t << std::fixed << std::setprecision(4);
+  t << "fibre orientation (" << r.global.fibre_count << " fibres)      eta_x    eta_y    eta_z\n";
+  t << "  direct <|cos theta|>                " << r.global.eta.x() << "   " << r.global.eta.y() << "   " << r.global.eta.z() << "\n";
+  t << "  virtual inductive (0.895 a^0.542)   " << r.inductive.eta.x() << "   " << r.inductive.eta.y() << "   " << r.inductive.eta.z() << "\n";
+  if (exp) {
+    const Eigen::Vector3d e(exp->eta_x, exp->eta_y, exp->eta_z);
+    t << "  experiment (inductive)              " << e.x() << "   " << e.y() << "   " << e.z() << "\n";
+    const Eigen::Vector3d err = (r.inductive.eta - e).cwiseQuotient(e).cwiseAbs() * 100.0;
+    t << std::setprecision(1) << "  error, inductive vs experiment      " << err.x() << " %    " << err.y() << " %    " << err.z() << " %\n";
+  }
+  return t.str();
+}
+
+RunResult run_cast(Cast& cast, const RunOptions& opt, const std::atomic<bool>* stop) {
+  namespace fs = std::filesystem;
+  fs::create_directories(opt.out_dir);
+  RunResult res;
+  res.h5_path = (fs::path(opt.out_dir) / "cast.h5").string();
+  res.xdmf_path = cast.scenario().output.xdmf ? (fs::path(opt.out_dir) / "cast.xdmf").string() : "";
+  io::CastFileOptions fo;
+  fo.xdmf_path = res.xdmf_path;
+  io::CastFileWriter writer = [&] {
+    if (opt.resume) {
+      {
+        io::CastFileReader reader(res.h5_path);
+        cast.restore(reader.read_restart());
+      }
+      return io::CastFileWriter::open_append(res.h5_path, fo);
+    }
+    return io::CastFileWriter(res.h5_path, cast.scenario_yaml(), cast.metadata(), fo);
+  }();
+  const double dt = cast.time_step_s();
+  const int64_t snapshot_every = std::max<int64_t>(1, std::llround(cast.scenario().output.snapshot_period_s / dt));
+  const int64_t block = std::max<int64_t>(1, std::llround(opt.block_s / dt));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_progress = t0;
+  const int64_t step0 = cast.world().step_count();
+  try {
+    if (!opt.resume) writer.append_snapshot(cast.snapshot());
+    while (!cast.done()) {
+      if (stop && stop->load()) {
+        res.interrupted = true;
+        break;
+      }
+      const int64_t s = cast.world().step_count();
+      cast.advance(std::min(block, snapshot_every - s % snapshot_every));
+      if (opt.on_step_block) opt.on_step_block(cast);
+      if (cast.world().step_count() % snapshot_every == 0 || cast.done()) {
+        writer.append_snapshot(cast.snapshot());
+        writer.write_restart(cast.restart_state());
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (opt.on_progress && std::chrono::duration<double>(now - last_progress).count() >= opt.progress_period_s) {
+        opt.on_progress(cast);
+        last_progress = now;
+      }
+    }
+  } catch (const core::NumericalError&) {
+    // Every snapshot before this one is flushed; the file stays readable.
+    writer.close();
+    throw;
+  }
+  writer.write_restart(cast.restart_state());
+  if (!res.interrupted) {
+    writer.write_final(cast.snapshot());
+    if (cast.scenario().output.images && cast.world().fibres().size() > 0)
+      res.images = write_images(opt.out_dir, cast.fibre_set(), cast.analysis_options(), cast.scenario().output.image_size_px,
+                                cast.scenario().output.experimental, cast.scenario().name);
+  }
+  writer.close();
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.steps = cast.world().step_count() - step0;
+  if (opt.on_progress) opt.on_progress(cast);
+  return res;
+}
+
+}  // namespace sfrscc::apps

@@ -1,0 +1,125 @@
+// A whole cast: the scenario resolved into an engine world, the pour through the inlet, the
+// phases (filling -> flowing -> settled -> done), snapshots and restart state. No ROS here:
+// sfrscc_cast and the ROS node both drive this class.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "analysis/fibre_set.h"
+#include "analysis/report.h"
+#include "core/mix.h"
+#include "core/world.h"
+#include "io/cast_file.h"
+#include "io/scenario.h"
+
+namespace sfrscc::apps {
+
+enum class CastPhase { kFilling, kFlowing, kSettled, kDone };
+const char* phase_name(CastPhase p);
+
+struct CastProgress {
+  CastPhase phase = CastPhase::kFilling;
+  double time_s = 0;
+  int64_t step = 0;
+  double poured_fraction = 0;  // poured element mass / all element mass
+  double kinetic_energy_J = 0;
+  double max_speed_m_per_s = 0;
+  size_t contacts = 0;
+  size_t elements = 0, fibres = 0;  // bodies in the world so far
+};
+
+// The engine configuration a scenario asks for (contact laws from raw or physical inputs).
+core::WorldConfig world_config_from(const io::Scenario& s, double mean_element_mass_kg);
+core::FibreShape fibre_shape_from(const io::FibreSection& f);
+
+class Cast {
+ public:
+  // Builds the pour (elements, fibre count) from the scenario; the world starts empty.
+  // Throws std::invalid_argument (a bad value) naming it.
+  Cast(const io::Scenario& scenario, const std::string& scenario_yaml);
+  ~Cast();
+
+  // Advances by at most `steps` time steps (or until done), spawning poured material on the
+  // way. Pouring and phase changes happen on absolute step counts (every pour_every_steps()),
+  // so a cast cut into blocks anywhere, or restarted, takes exactly the same path.
+  void advance(int64_t steps);
+  int64_t pour_every_steps() const;
+  double time_step_s() const { return dt_s_; }
+  bool done() const { return phase_ == CastPhase::kDone; }
+  CastProgress progress() const;
+  double end_time_s() const { return scenario_.time.max_time_s; }
+
+  const io::Scenario& scenario() const { return scenario_; }
+  const std::string& scenario_yaml() const { return scenario_yaml_; }
+  const core::World& world() const { return *world_; }
+  const core::ElementSet& element_set() const { return elements_; }
+  int fibre_count_total() const { return fibre_total_; }
+  analysis::Box box() const;
+  analysis::AnalysisOptions analysis_options() const;
+
+  // Fibres in the world as the analysis sees them (shaft direction, centroid, centreline).
+  analysis::FibreSet fibre_set() const;
+  // Everything of the current state for the cast file, with the orientation field.
+  io::Snapshot snapshot() const;
+  io::Metadata metadata() const;
+  // Full state to continue bit-for-bit, and its inverse (on a Cast built from the same scenario).
+  io::RestartState restart_state() const;
+  void restore(const io::RestartState& r);
+
+ private:
+  void pour(double time_s);
+  bool try_spawn_element(size_t idx);
+  bool try_spawn_fibre();
+  void update_phase();
+
+  io::Scenario scenario_;
+  std::string scenario_yaml_;
+  std::unique_ptr<core::World> world_;
+  core::ElementSet elements_;
+  core::FibreGeometry fibre_geometry_;
+  core::Rng rng_;
+  std::vector<uint32_t> pour_order_;  // element index per pour position
+  int fibre_total_ = 0;
+  size_t elements_poured_ = 0;
+  int fibres_poured_ = 0;
+  CastPhase phase_ = CastPhase::kFilling;
+  double settled_since_s_ = -1;
+  double pour_volume_m3_ = 0;
+  double dt_s_ = 0;
+};
+
+// Outputs of a cast run (sfrscc_cast and the node): HDF5 file, XDMF sidecar, images.
+struct RunOptions {
+  std::string out_dir;
+  bool resume = false;  // continue the cast file in out_dir from its restart state
+  std::function<void(const Cast&)> on_progress;   // every progress_period_s of wall time
+  double progress_period_s = 1.0;
+  std::function<void(const Cast&)> on_step_block;  // after every advance() block
+  double block_s = 0.005;                          // sim seconds per advance() block (at most)
+};
+
+struct RunResult {
+  std::string h5_path, xdmf_path;
+  std::vector<std::string> images;
+  bool interrupted = false;
+  double wall_time_s = 0;
+  int64_t steps = 0;
+};
+
+// Runs the cast to its end (or until *stop is set, then writes the final restart state first).
+// A NumericalError keeps every snapshot written so far and rethrows with the diagnostic.
+RunResult run_cast(Cast& cast, const RunOptions& options, const std::atomic<bool>* stop = nullptr);
+
+// Writes top.png, side.png, fibres.png of a fibre set into out_dir.
+std::vector<std::string> write_images(const std::string& out_dir, const analysis::FibreSet& fibres,
+                                      const analysis::AnalysisOptions& options, int size_px,
+                                      const std::optional<io::ExperimentalEta>& experimental, const std::string& title);
+
+// The Table 4-style report of a final state: direct, inductive, experiment and error.
+std::string orientation_table(const analysis::OrientationReport& r, const std::optional<io::ExperimentalEta>& exp);
+
+}  // namespace sfrscc::apps

@@ -1,0 +1,1073 @@
+// HDF5 cast file (see cast_file.h for the layout and the crash-safety design). HDF5 C API:
+// it gives direct control over the property lists that the crash safety relies on.
+#include "io/cast_file.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
+namespace sfrscc::io {
+
+static_assert(std::is_same_v<hid_t, int64_t>, "cast_file.h stores hid_t as int64_t (HDF5 >= 1.10)");
+
+std::string default_program_version() { return SFRSCC_PROGRAM_VERSION; }
+
+std::string snapshot_group_path(std::size_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/snapshots/%06zu", index);
+  return name;
+}
+
+namespace {
+
+constexpr std::size_t kMaxSnapshots = 1000000;  // the 6-digit group names
+// /snapshots keeps its links in its object header ("compact" storage), pre-sized for this
+// many: adding a snapshot then rewrites that one header block in place, and nothing else
+// that the earlier snapshots depend on (see cast_file.h). Beyond it the header grows by
+// continuation blocks (still correct, with a few more writes per flush).
+constexpr unsigned kSnapshotLinksReserved = 4096;
+constexpr unsigned kSnapshotNameLength = 6;
+// Room in the header of /final and /restart for their links (elements, fibres, f64, ...).
+constexpr unsigned kContentLinksReserved = 32;
+constexpr unsigned kContentNameLength = 16;
+// Arrays of at least this size are chunked with shuffle + deflate (toolchain.md: 2.3:1 on cast
+// states); below it the chunk index costs about what compression saves.
+constexpr std::size_t kCompressMinBytes = 8192;
+constexpr std::size_t kChunkMaxBytes = std::size_t{1} << 20;
+constexpr unsigned kDeflateLevel = 4;  // most of level 9's ratio at a fraction of its time
+
+// Owns one HDF5 identifier.
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, -1)), close_(other.close_) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      reset();
+      id_ = std::exchange(other.id_, -1);
+      close_ = other.close_;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+  hid_t get() const { return id_; }
+  hid_t release() { return std::exchange(id_, -1); }
+
+ private:
+  void reset() {
+    if (id_ >= 0 && close_ != nullptr) close_(id_);
+    id_ = -1;
+  }
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+// Silences HDF5's automatic error-stack printing while a cast-file call runs: a failure
+// becomes one CastFileError line (with HDF5's innermost reason) instead of a stack on stderr.
+class QuietErrors {
+ public:
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    H5Eclear2(H5E_DEFAULT);
+  }
+  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+herr_t keep_innermost_error(unsigned, const H5E_error2_t* error, void* out) {
+  // Walking downward, the last entry is the innermost cause ("unable to open file: ...").
+  if (error->desc != nullptr && error->desc[0] != '\0') *static_cast<std::string*>(out) = error->desc;
+  return 0;
+}
+
+std::string take_hdf5_error() {
+  std::string text;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, keep_innermost_error, &text);
+  H5Eclear2(H5E_DEFAULT);
+  return text;
+}
+
+// Error context: every message starts with the file's path.
+class H5 {
+ public:
+  explicit H5(const std::string& path) : path_(path) {}
+  [[noreturn]] void fail(const std::string& what) const {
+    const std::string detail = take_hdf5_error();
+    throw CastFileError(path_ + ": " + what + (detail.empty() ? "" : " (HDF5: " + detail + ")"));
+  }
+  Handle own(hid_t id, herr_t (*close)(hid_t), const std::string& what) const {
+    if (id < 0) fail(what);
+    return Handle(id, close);
+  }
+  void check(herr_t status, const std::string& what) const {
+    if (status < 0) fail(what);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  const std::string& path_;
+};
+
+// ---------------------------------------------------------------- small helpers
+
+std::string shortest_text(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+bool link_exists(hid_t location, const std::string& path) {
+  // H5Lexists fails (rather than answering false) when an intermediate group is missing, so
+  // walk the path one component at a time.
+  std::string prefix;
+  std::size_t start = path[0] == '/' ? 1 : 0;
+  prefix = path[0] == '/' ? "/" : "";
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    prefix += path.substr(start, end - start);
+    if (H5Lexists(location, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    prefix += "/";
+    start = end + 1;
+  }
+  return true;
+}
+
+Handle string_type(const H5& h5, H5T_cset_t cset = H5T_CSET_UTF8) {
+  Handle type = h5.own(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create a string type");
+  h5.check(H5Tset_size(type.get(), H5T_VARIABLE), "cannot create a string type");
+  h5.check(H5Tset_cset(type.get(), cset), "cannot create a string type");
+  return type;
+}
+
+void write_scalar_attribute(const H5& h5, hid_t object, const std::string& name, hid_t file_type,
+                            hid_t memory_type, const void* value) {
+  const std::string what = "cannot write attribute '" + name + "'";
+  if (H5Aexists(object, name.c_str()) > 0) h5.check(H5Adelete(object, name.c_str()), what);
+  const Handle space = h5.own(H5Screate(H5S_SCALAR), H5Sclose, what);
+  const Handle attribute = h5.own(
+      H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, what);
+  h5.check(H5Awrite(attribute.get(), memory_type, value), what);
+}
+
+void write_string_attribute(const H5& h5, hid_t object, const std::string& name, const std::string& value) {
+  const Handle type = string_type(h5);
+  const char* text = value.c_str();
+  write_scalar_attribute(h5, object, name, type.get(), type.get(), &text);
+}
+
+void write_double_attribute(const H5& h5, hid_t object, const std::string& name, double value) {
+  write_scalar_attribute(h5, object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
+}
+
+void write_int64_attribute(const H5& h5, hid_t object, const std::string& name, int64_t value) {
+  write_scalar_attribute(h5, object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
+}
+
+// One string from a scalar attribute or dataset, variable-length (ours) or fixed-length (as
+// other tools may write them).
+std::string read_string(const H5& h5, hid_t object, bool is_attribute, const std::string& what) {
+  const Handle type =
+      h5.own(is_attribute ? H5Aget_type(object) : H5Dget_type(object), H5Tclose, "cannot read " + what);
+  const Handle space =
+      h5.own(is_attribute ? H5Aget_space(object) : H5Dget_space(object), H5Sclose, "cannot read " + what);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1) {
+    h5.fail(what + " is not a single string");
+  }
+  auto read = [&](hid_t memory_type, void* buffer) {
+    const herr_t status = is_attribute ? H5Aread(object, memory_type, buffer)
+                                       : H5Dread(object, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+    h5.check(status, "cannot read " + what);
+  };
+  if (H5Tis_variable_str(type.get()) > 0) {
+    const Handle memory_type = string_type(h5, H5Tget_cset(type.get()));
+    char* text = nullptr;
+    read(memory_type.get(), &text);
+    std::string value = text != nullptr ? text : "";
+    H5free_memory(text);
+    return value;
+  }
+  const std::size_t size = H5Tget_size(type.get());
+  std::vector<char> buffer(size + 1, '\0');
+  read(type.get(), buffer.data());
+  return std::string(buffer.data(), strnlen(buffer.data(), size));
+}
+
+Handle open_attribute(const H5& h5, hid_t object, const std::string& name, const std::string& owner) {
+  if (H5Aexists(object, name.c_str()) <= 0) h5.fail(owner + " has no attribute '" + name + "'");
+  return h5.own(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose,
+                "cannot open attribute '" + name + "' of " + owner);
+}
+
+std::string read_string_attribute(const H5& h5, hid_t object, const std::string& name,
+                                  const std::string& owner) {
+  const Handle attribute = open_attribute(h5, object, name, owner);
+  return read_string(h5, attribute.get(), true, "attribute '" + name + "' of " + owner);
+}
+
+// A numeric scalar attribute, read as double (exact for float64 and for integers < 2^53).
+double read_number_attribute(const H5& h5, hid_t attribute, const std::string& what) {
+  const Handle type = h5.own(H5Aget_type(attribute), H5Tclose, "cannot read " + what);
+  const Handle space = h5.own(H5Aget_space(attribute), H5Sclose, "cannot read " + what);
+  const H5T_class_t type_class = H5Tget_class(type.get());
+  if ((type_class != H5T_FLOAT && type_class != H5T_INTEGER) ||
+      H5Sget_simple_extent_npoints(space.get()) != 1) {
+    h5.fail(what + " is not a single number");
+  }
+  double value = 0.0;
+  h5.check(H5Aread(attribute, H5T_NATIVE_DOUBLE, &value), "cannot read " + what);
+  return value;
+}
+
+int64_t read_int64_attribute(const H5& h5, hid_t object, const std::string& name, const std::string& owner) {
+  const Handle attribute = open_attribute(h5, object, name, owner);
+  const std::string what = "attribute '" + name + "' of " + owner;
+  const Handle type = h5.own(H5Aget_type(attribute.get()), H5Tclose, "cannot read " + what);
+  if (H5Tget_class(type.get()) != H5T_INTEGER) h5.fail(what + " is not an integer");
+  int64_t value = 0;
+  h5.check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &value), "cannot read " + what);
+  return value;
+}
+
+double read_double_attribute(const H5& h5, hid_t object, const std::string& name, const std::string& owner) {
+  const Handle attribute = open_attribute(h5, object, name, owner);
+  return read_number_attribute(h5, attribute.get(), "attribute '" + name + "' of " + owner);
+}
+
+std::vector<std::string> link_names(const H5& h5, hid_t group, const std::string& what) {
+  H5G_info_t info;
+  h5.check(H5Gget_info(group, &info), "cannot list " + what);
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t size =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (size < 0) h5.fail("cannot list " + what);
+    std::vector<char> name(static_cast<std::size_t>(size) + 1, '\0');
+    if (H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(),
+                           H5P_DEFAULT) < 0) {
+      h5.fail("cannot list " + what);
+    }
+    names.emplace_back(name.data());
+  }
+  return names;
+}
+
+Handle open_group(const H5& h5, hid_t location, const std::string& path) {
+  if (!link_exists(location, path)) h5.fail("no group '" + path + "'");
+  return h5.own(H5Gopen2(location, path.c_str(), H5P_DEFAULT), H5Gclose, "cannot open group '" + path + "'");
+}
+
+Handle create_group(const H5& h5, hid_t location, const std::string& path) {
+  return h5.own(H5Gcreate2(location, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                "cannot create group '" + path + "'");
+}
+
+void flush_file(const H5& h5, hid_t file) {
+  h5.check(H5Fflush(file, H5F_SCOPE_GLOBAL), "cannot flush the cast file");
+}
+
+// ---------------------------------------------------------------- datasets
+
+uint64_t element_count(const std::vector<uint64_t>& shape) {
+  uint64_t count = 1;
+  for (const uint64_t n : shape) {
+    if (n != 0 && count > UINT64_MAX / n) return UINT64_MAX;
+    count *= n;
+  }
+  return count;
+}
+
+// Creates and writes one dataset at a path relative to parent (intermediate groups created).
+Handle write_dataset(const H5& h5, hid_t parent, const std::string& path, hid_t file_type,
+                     hid_t memory_type, std::size_t element_size, const std::vector<uint64_t>& shape,
+                     const void* data) {
+  const std::string what = "cannot write dataset '" + path + "'";
+  const std::vector<hsize_t> dims(shape.begin(), shape.end());
+  const uint64_t count = element_count(shape);
+  const Handle space =
+      h5.own(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose, what);
+  const Handle create = h5.own(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, what);
+  if (count * element_size >= kCompressMinBytes) {
+    // Chunks of whole rows, about 1 MiB each: whole-array reads touch few chunks, and a
+    // chunk fits HDF5's default 1 MiB chunk cache.
+    uint64_t row = 1;
+    for (std::size_t i = 1; i < dims.size(); ++i) row *= dims[i];
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], kChunkMaxBytes / element_size / row));
+    h5.check(H5Pset_chunk(create.get(), static_cast<int>(chunk.size()), chunk.data()), what);
+    h5.check(H5Pset_shuffle(create.get()), what);
+    h5.check(H5Pset_deflate(create.get(), kDeflateLevel), what);
+  }
+  const Handle link = h5.own(H5Pcreate(H5P_LINK_CREATE), H5Pclose, what);
+  h5.check(H5Pset_create_intermediate_group(link.get(), 1), what);
+  Handle dataset = h5.own(
+      H5Dcreate2(parent, path.c_str(), file_type, space.get(), link.get(), create.get(), H5P_DEFAULT),
+      H5Dclose, what);
+  if (count > 0) {
+    h5.check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
+  }
+  return dataset;
+}
+
+struct DatasetShape {
+  std::vector<uint64_t> shape;
+  uint64_t count = 0;
+};
+
+DatasetShape dataset_shape(const H5& h5, hid_t dataset, const std::string& what) {
+  const Handle space = h5.own(H5Dget_space(dataset), H5Sclose, "cannot read " + what);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) h5.fail("cannot read " + what);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0) h5.fail("cannot read " + what);
+  DatasetShape result;
+  result.shape.assign(dims.begin(), dims.end());
+  result.count = element_count(result.shape);
+  return result;
+}
+
+// Reads a whole dataset of the given kind exactly: float64 arrays into double, 64-bit integers
+// into int64/uint64 (a stored type that would need a lossy conversion is refused).
+template <typename T>
+std::vector<T> read_values(const H5& h5, hid_t dataset, hid_t memory_type, H5T_class_t expected_class,
+                           const std::string& what, std::vector<uint64_t>* shape_out = nullptr) {
+  const Handle type = h5.own(H5Dget_type(dataset), H5Tclose, "cannot read " + what);
+  const H5T_class_t type_class = H5Tget_class(type.get());
+  bool exact = type_class == expected_class && H5Tget_size(type.get()) <= sizeof(T);
+  if (expected_class == H5T_INTEGER && exact) {
+    exact = H5Tget_sign(type.get()) == (std::is_signed_v<T> ? H5T_SGN_2 : H5T_SGN_NONE);
+  }
+  if (!exact) h5.fail(what + " has a stored type that does not convert exactly");
+  const DatasetShape shape = dataset_shape(h5, dataset, what);
+  std::vector<T> values(shape.count);
+  if (shape.count > 0) {
+    h5.check(H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "cannot read " + what);
+  }
+  if (shape_out != nullptr) *shape_out = shape.shape;
+  return values;
+}
+
+// ---------------------------------------------------------------- snapshots
+
+bool valid_array_path(const std::string& path) {
+  if (path.empty() || path.front() == '/' || path.back() == '/') return false;
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    const std::string component = path.substr(start, end - start);
+    if (component.empty() || component == "." || component == "..") return false;
+    for (const char c : component) {
+      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '_' || c == '-' || c == '.';
+      if (!ok) return false;
+    }
+    start = end + 1;
+  }
+  return true;
+}
+
+void validate_snapshot(const H5& h5, const Snapshot& snapshot) {
+  for (const auto& [path, array] : snapshot.arrays) {
+    const std::string what = "array '" + path + "'";
+    if (!valid_array_path(path)) {
+      h5.fail(what + ": a path is components of [A-Za-z0-9_.-] separated by '/'");
+    }
+    if (array.shape.empty()) h5.fail(what + ": the shape needs at least one dimension");
+    if (element_count(array.shape) != array.data.size()) {
+      h5.fail(what + ": " + std::to_string(array.data.size()) + " values do not fill its shape");
+    }
+    if (array.units.empty()) h5.fail(what + ": units missing (\"1\" for dimensionless)");
+    // A path cannot be both a dataset and a group ("a" and "a/b").
+    for (std::size_t slash = path.find('/'); slash != std::string::npos; slash = path.find('/', slash + 1)) {
+      if (snapshot.arrays.count(path.substr(0, slash)) != 0) {
+        h5.fail(what + ": '" + path.substr(0, slash) + "' is also an array");
+      }
+    }
+  }
+}
+
+void write_snapshot_attributes(const H5& h5, hid_t group, const Snapshot& snapshot) {
+  write_double_attribute(h5, group, "time_s", snapshot.time_s);
+  write_int64_attribute(h5, group, "step", snapshot.step);
+}
+
+void write_snapshot_arrays(const H5& h5, hid_t group, const Snapshot& snapshot) {
+  for (const auto& [path, array] : snapshot.arrays) {
+    const Handle dataset = write_dataset(h5, group, path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sizeof(double),
+                                         array.shape, array.data.data());
+    write_string_attribute(h5, dataset.get(), "units", array.units);
+  }
+}
+
+void read_arrays(const H5& h5, hid_t group, const std::string& prefix, const std::string& owner,
+                 std::map<std::string, Array>& arrays) {
+  for (const std::string& name : link_names(h5, group, owner)) {
+    const std::string path = prefix.empty() ? name : prefix + "/" + name;
+    const std::string what = owner + " '" + path + "'";
+    const Handle object = h5.own(H5Oopen(group, name.c_str(), H5P_DEFAULT), H5Oclose, "cannot open " + what);
+    const H5I_type_t type = H5Iget_type(object.get());
+    if (type == H5I_GROUP) {
+      read_arrays(h5, object.get(), path, owner, arrays);
+    } else if (type == H5I_DATASET) {
+      Array array;
+      array.data = read_values<double>(h5, object.get(), H5T_NATIVE_DOUBLE, H5T_FLOAT, what, &array.shape);
+      if (H5Aexists(object.get(), "units") > 0) {
+        array.units = read_string_attribute(h5, object.get(), "units", what);
+      }
+      arrays.emplace(path, std::move(array));
+    }
+  }
+}
+
+Snapshot read_snapshot_group(const H5& h5, hid_t file, const std::string& group_path) {
+  const Handle group = open_group(h5, file, group_path);
+  Snapshot snapshot;
+  snapshot.time_s = read_double_attribute(h5, group.get(), "time_s", "group '" + group_path + "'");
+  snapshot.step = read_int64_attribute(h5, group.get(), "step", "group '" + group_path + "'");
+  read_arrays(h5, group.get(), "", "dataset " + group_path, snapshot.arrays);
+  return snapshot;
+}
+
+// Writes a new group in two flushed steps, so that a crash at any moment leaves either the
+// old state or the new one on disk (see cast_file.h):
+//  1. stage: an anonymous group (linked from nowhere) gets the whole content; flush. Until
+//     step 2 it is unreachable, so a crash leaves only dead bytes;
+//  2. publish (link it, or move its content into a permanent group); flush. This rewrites
+//     only the header of the group that receives the link.
+template <typename Fill>
+Handle stage_group(const H5& h5, hid_t file, Fill&& fill) {
+  Handle group = h5.own(H5Gcreate_anon(file, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "cannot create a group");
+  fill(group.get());
+  flush_file(h5, file);
+  return group;
+}
+
+// A new snapshot: staged, then linked as /snapshots/NNNNNN.
+template <typename Fill>
+void commit_new_group(const H5& h5, hid_t file, const std::string& path, Fill&& fill) {
+  if (link_exists(file, path)) h5.fail("group '" + path + "' already exists");
+  {
+    const Handle group = stage_group(h5, file, std::forward<Fill>(fill));
+    h5.check(H5Olink(group.get(), file, path.c_str(), H5P_DEFAULT, H5P_DEFAULT), "cannot link '" + path + "'");
+  }
+  flush_file(h5, file);
+}
+
+// New content for a permanent group (/final, /restart): staged, then the group's old links
+// are replaced by hard links to the staged children in one header update, and set_attributes
+// writes the group's attributes in the same update. The old content becomes unreachable (its
+// space is never reused, so a crash cannot damage what the last flush pointed to).
+template <typename Fill, typename SetAttributes>
+void replace_group_content(const H5& h5, hid_t file, const std::string& path, Fill&& fill,
+                           SetAttributes&& set_attributes) {
+  {
+    const Handle staged = stage_group(h5, file, std::forward<Fill>(fill));
+    const Handle group = open_group(h5, file, path);
+    for (const std::string& name : link_names(h5, group.get(), path)) {
+      h5.check(H5Ldelete(group.get(), name.c_str(), H5P_DEFAULT), "cannot replace '" + path + "/" + name + "'");
+    }
+    for (const std::string& name : link_names(h5, staged.get(), path)) {
+      h5.check(H5Lcreate_hard(staged.get(), name.c_str(), group.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+               "cannot link '" + path + "/" + name + "'");
+    }
+    set_attributes(group.get());
+  }  // closing the staged group deletes it; its children live on under path
+  flush_file(h5, file);
+}
+
+// A permanent group whose header has room for its links, so that later updates rewrite that
+// header in place instead of growing it.
+void create_reserved_group(const H5& h5, hid_t file, const std::string& path, unsigned links,
+                           unsigned name_length) {
+  const std::string what = "cannot create group '" + path + "'";
+  const Handle create = h5.own(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, what);
+  // Compact storage (links in the header) up to the format's limit: no conversion to the
+  // multi-block dense storage, whose updates touch several blocks at once.
+  h5.check(H5Pset_link_phase_change(create.get(), 65535, 65535), what);
+  h5.check(H5Pset_est_link_info(create.get(), links, name_length), what);
+  h5.own(H5Gcreate2(file, path.c_str(), H5P_DEFAULT, create.get(), H5P_DEFAULT), H5Gclose, what);
+}
+
+// ---------------------------------------------------------------- opening and checking
+
+// File access of a writer: a metadata cache that never evicts, so metadata reaches the disk
+// only at flushes (see cast_file.h), and the object format.
+Handle writer_access_properties(const H5& h5) {
+  const std::string what = "cannot set up file access";
+  Handle access = h5.own(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, what);
+  H5AC_cache_config_t config;
+  std::memset(&config, 0, sizeof config);
+  config.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  h5.check(H5Pget_mdc_config(access.get(), &config), what);
+  config.evictions_enabled = false;  // requires every automatic resize mode off:
+  config.incr_mode = H5C_incr__off;
+  config.flash_incr_mode = H5C_flash_incr__off;
+  config.decr_mode = H5C_decr__off;
+  h5.check(H5Pset_mdc_config(access.get(), &config), what);
+  // The 1.8 object format: groups keep their links in their own header (compact storage, see
+  // create_reserved_group) and every metadata block carries a checksum, so a torn block is
+  // reported instead of read as garbage. Up to 1.10 for the file space strategy NONE; not the
+  // 1.10 superblock v3, whose "open for writing" flag would need h5clear after a crash.
+  h5.check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_V110), what);
+  return access;
+}
+
+// Opens an existing cast file and checks its format and version.
+Handle open_cast_file(const H5& h5, unsigned flags, hid_t access) {
+  std::error_code error;
+  if (!std::filesystem::exists(h5.path(), error)) h5.fail("cannot open cast file: no such file");
+  if (H5Fis_hdf5(h5.path().c_str()) <= 0) h5.fail("not an HDF5 file");
+  Handle file = h5.own(H5Fopen(h5.path().c_str(), flags, access), H5Fclose, "cannot open cast file");
+  if (H5Aexists(file.get(), "format") <= 0) {
+    h5.fail(std::string("not an sfrscc_dem cast file (no root attribute 'format')"));
+  }
+  const std::string format = read_string_attribute(h5, file.get(), "format", "the root group");
+  if (format != kCastFileFormat) {
+    h5.fail("not an sfrscc_dem cast file (format is '" + format + "', expected '" + kCastFileFormat + "')");
+  }
+  const int64_t version = read_int64_attribute(h5, file.get(), "format_version", "the root group");
+  if (version != kCastFileFormatVersion) {
+    h5.fail("cast file format_version " + std::to_string(version) + " is not supported (this program reads " +
+            std::to_string(kCastFileFormatVersion) + ")");
+  }
+  return file;
+}
+
+// Number of snapshots, checking that the groups are exactly 000000 .. N-1.
+std::size_t count_snapshots(const H5& h5, hid_t file) {
+  const Handle group = open_group(h5, file, "/snapshots");
+  const std::vector<std::string> names = link_names(h5, group.get(), "/snapshots");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if ("/snapshots/" + names[i] != snapshot_group_path(i)) {
+      h5.fail("snapshot groups are not numbered 000000.." + std::to_string(names.size() - 1) +
+              " (found '" + names[i] + "' at position " + std::to_string(i) + ")");
+    }
+  }
+  return names.size();
+}
+
+// /final and /restart always exist; they hold content once their attribute (time_s, entries)
+// has been written with it.
+bool has_content(const H5& h5, hid_t file, const std::string& path, const char* attribute) {
+  if (!link_exists(file, path)) return false;
+  const Handle group = open_group(h5, file, path);
+  return H5Aexists(group.get(), attribute) > 0;
+}
+
+// ---------------------------------------------------------------- XDMF
+
+std::string xml_escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The shape of a dataset at a path relative to group; empty when there is none.
+std::vector<uint64_t> dataset_shape_at(const H5& h5, hid_t group, const std::string& path) {
+  if (!link_exists(group, path)) return {};
+  const Handle object = h5.own(H5Oopen(group, path.c_str(), H5P_DEFAULT), H5Oclose, "cannot open '" + path + "'");
+  if (H5Iget_type(object.get()) != H5I_DATASET) return {};
+  return dataset_shape(h5, object.get(), "'" + path + "'").shape;
+}
+
+struct XdmfAttribute {
+  const char* path;  // relative to the snapshot group
+  const char* name;  // as ParaView shows it
+  bool vector;       // N×3, else N (or N×1)
+};
+
+// One point set of one time step: the points at `position` and those attributes whose dataset
+// exists with a matching shape.
+void write_xdmf_points(std::ostream& out, const H5& h5, hid_t group, const std::string& reference,
+                       const std::string& group_path, const std::string& grid_name, double time_s,
+                       const char* position, std::initializer_list<XdmfAttribute> attributes) {
+  const std::vector<uint64_t> shape = dataset_shape_at(h5, group, position);
+  if (shape.size() != 2 || shape[1] != 3 || shape[0] == 0) return;
+  const std::string n = std::to_string(shape[0]);
+  auto data_item = [&](const std::string& dims, const std::string& path) {
+    out << "          <DataItem Dimensions=\"" << dims
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << xml_escape(reference) << ':'
+        << xml_escape(group_path + "/" + path) << "</DataItem>\n";
+  };
+  out << "      <Grid Name=\"" << xml_escape(grid_name) << "\" GridType=\"Uniform\">\n"
+      << "        <Time Value=\"" << shortest_text(time_s) << "\"/>\n"
+      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+      << "\" NodesPerElement=\"1\"/>\n"
+      << "        <Geometry GeometryType=\"XYZ\">\n";
+  data_item(n + " 3", position);
+  out << "        </Geometry>\n";
+  for (const XdmfAttribute& attribute : attributes) {
+    const std::vector<uint64_t> a = dataset_shape_at(h5, group, attribute.path);
+    const bool matches = attribute.vector ? (a.size() == 2 && a[0] == shape[0] && a[1] == 3)
+                                          : (!a.empty() && a[0] == shape[0] && element_count(a) == shape[0]);
+    if (!matches) continue;
+    out << "        <Attribute Name=\"" << attribute.name << "\" AttributeType=\""
+        << (attribute.vector ? "Vector" : "Scalar") << "\" Center=\"Node\">\n";
+    data_item(attribute.vector ? n + " 3" : n, attribute.path);
+    out << "        </Attribute>\n";
+  }
+  out << "      </Grid>\n";
+}
+
+std::string xdmf_document(const H5& h5, hid_t file, const std::string& reference) {
+  struct Step {
+    std::string group_path;
+    double time_s;
+  };
+  std::vector<Step> steps;
+  const std::size_t count = count_snapshots(h5, file);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string path = snapshot_group_path(i);
+    const Handle group = open_group(h5, file, path);
+    steps.push_back({path, read_double_attribute(h5, group.get(), "time_s", "group '" + path + "'")});
+  }
+  if (has_content(h5, file, "/final", "time_s")) {
+    const Handle group = open_group(h5, file, "/final");
+    const double time_s = read_double_attribute(h5, group.get(), "time_s", "group '/final'");
+    // A time series needs increasing times: the final state only when it is later.
+    if (steps.empty() || time_s > steps.back().time_s) steps.push_back({"/final", time_s});
+  }
+  std::ostringstream elements;
+  std::ostringstream fibres;
+  for (const Step& step : steps) {
+    const Handle group = open_group(h5, file, step.group_path);
+    const std::string suffix = step.group_path.substr(step.group_path.rfind('/') + 1);
+    write_xdmf_points(elements, h5, group.get(), reference, step.group_path, "elements_" + suffix,
+                      step.time_s, cast_paths::kElementPosition,
+                      {{cast_paths::kElementOuterRadius, "outer_radius", false},
+                       {cast_paths::kElementCoreRadius, "core_radius", false},
+                       {cast_paths::kElementVelocity, "velocity", true}});
+    write_xdmf_points(fibres, h5, group.get(), reference, step.group_path, "fibres_" + suffix, step.time_s,
+                      cast_paths::kFibreCentroid,
+                      {{cast_paths::kFibreDirection, "direction", true},
+                       {cast_paths::kFibreVelocity, "velocity", true}});
+  }
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" ?>\n"
+      << "<!-- sfrscc_dem cast file " << xml_escape(reference)
+      << ": element and fibre point sets over time (regenerated after every snapshot) -->\n"
+      << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+      << "  <Domain>\n";
+  for (const auto& [name, grids] : {std::pair<const char*, std::string>{"elements", elements.str()},
+                                    std::pair<const char*, std::string>{"fibres", fibres.str()}}) {
+    if (grids.empty()) continue;
+    out << "    <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
+        << grids << "    </Grid>\n";
+  }
+  out << "  </Domain>\n</Xdmf>\n";
+  return out.str();
+}
+
+// The HDF5 file as the XDMF refers to it: relative to the XDMF's folder, so the pair can be
+// moved together.
+std::string xdmf_reference(const std::string& h5_path, const std::string& xdmf_path) {
+  namespace fs = std::filesystem;
+  const fs::path h5 = fs::absolute(h5_path).lexically_normal();
+  const fs::path folder = fs::absolute(xdmf_path).lexically_normal().parent_path();
+  const fs::path relative = h5.lexically_relative(folder);
+  return (relative.empty() ? h5 : relative).generic_string();
+}
+
+void write_xdmf_file(const H5& h5, hid_t file, const std::string& h5_path, const std::string& xdmf_path) {
+  const std::string text = xdmf_document(h5, file, xdmf_reference(h5_path, xdmf_path));
+  const std::string temporary = xdmf_path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) {
+      throw CastFileError(xdmf_path + ": cannot write XDMF file: " + std::strerror(errno));
+    }
+  }
+  if (std::rename(temporary.c_str(), xdmf_path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw CastFileError(xdmf_path + ": cannot write XDMF file: " + reason);
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- writer
+
+CastFileWriter::CastFileWriter(std::string path, CastFileOptions options, int64_t file_id,
+                               std::size_t snapshot_count)
+    : path_(std::move(path)), options_(std::move(options)), file_id_(file_id), snapshot_count_(snapshot_count) {}
+
+CastFileWriter::CastFileWriter(const std::string& path, const std::string& scenario_yaml_text,
+                               const Metadata& metadata, CastFileOptions options)
+    : path_(path), options_(std::move(options)) {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  const Handle create = h5.own(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "cannot set up file creation");
+  // Space freed by a replaced restart is never reused (see cast_file.h, crash safety).
+  h5.check(H5Pset_file_space_strategy(create.get(), H5F_FSPACE_STRATEGY_NONE, false, 1),
+           "cannot set up file creation");
+  const Handle access = writer_access_properties(h5);
+  Handle file = h5.own(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, create.get(), access.get()), H5Fclose,
+                       "cannot create cast file");
+  const hid_t root = file.get();
+  write_string_attribute(h5, root, "format", kCastFileFormat);
+  write_int64_attribute(h5, root, "format_version", kCastFileFormatVersion);
+  write_string_attribute(h5, root, "created_utc", utc_now());
+  write_string_attribute(h5, root, "program_version", options_.program_version);
+  write_string_attribute(h5, root, "coordinate_frame",
+                         "formwork: origin at a bottom corner, x and y along the floor edges, z up "
+                         "(pouring direction); SI units, see each dataset's 'units'");
+  {
+    const Handle type = string_type(h5);
+    const Handle space = h5.own(H5Screate(H5S_SCALAR), H5Sclose, "cannot write /scenario");
+    const Handle dataset = h5.own(
+        H5Dcreate2(root, "/scenario", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+        H5Dclose, "cannot write /scenario");
+    const char* text = scenario_yaml_text.c_str();
+    h5.check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), "cannot write /scenario");
+    write_string_attribute(h5, dataset.get(), "content", "resolved scenario, YAML (sfrscc_dem scenario file)");
+  }
+  create_group(h5, root, "/metadata");
+  create_reserved_group(h5, root, "/snapshots", kSnapshotLinksReserved, kSnapshotNameLength);
+  create_reserved_group(h5, root, "/final", kContentLinksReserved, kContentNameLength);
+  create_reserved_group(h5, root, "/restart", kContentLinksReserved, kContentNameLength);
+  file_id_ = file.release();
+  for (const auto& [key, value] : metadata) set_metadata(key, value);
+  flush();
+}
+
+CastFileWriter CastFileWriter::open_append(const std::string& path, CastFileOptions options) {
+  const QuietErrors quiet;
+  const H5 h5(path);
+  const Handle access = writer_access_properties(h5);
+  Handle file = open_cast_file(h5, H5F_ACC_RDWR, access.get());
+  const std::size_t count = count_snapshots(h5, file.get());
+  return CastFileWriter(path, std::move(options), file.release(), count);
+}
+
+CastFileWriter::CastFileWriter(CastFileWriter&& other) noexcept
+    : path_(std::move(other.path_)),
+      options_(std::move(other.options_)),
+      file_id_(std::exchange(other.file_id_, -1)),
+      snapshot_count_(other.snapshot_count_) {}
+
+CastFileWriter& CastFileWriter::operator=(CastFileWriter&& other) noexcept {
+  if (this != &other) {
+    if (is_open()) {
+      try {
+        close();
+      } catch (const std::exception& e) {
+        std::cerr << e.what() << '\n';
+      }
+    }
+    path_ = std::move(other.path_);
+    options_ = std::move(other.options_);
+    file_id_ = std::exchange(other.file_id_, -1);
+    snapshot_count_ = other.snapshot_count_;
+  }
+  return *this;
+}
+
+CastFileWriter::~CastFileWriter() {
+  if (!is_open()) return;
+  try {
+    close();
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << '\n';
+  }
+}
+
+std::size_t CastFileWriter::append_snapshot(const Snapshot& snapshot) {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!is_open()) h5.fail("the cast file is closed");
+  if (snapshot_count_ >= kMaxSnapshots) h5.fail("too many snapshots (at most 1000000)");
+  validate_snapshot(h5, snapshot);
+  const std::size_t index = snapshot_count_;
+  commit_new_group(h5, file_id_, snapshot_group_path(index), [&](hid_t group) {
+    write_snapshot_attributes(h5, group, snapshot);
+    write_snapshot_arrays(h5, group, snapshot);
+  });
+  ++snapshot_count_;
+  update_xdmf();
+  return index;
+}
+
+void CastFileWriter::write_final(const Snapshot& final_state) {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!is_open()) h5.fail("the cast file is closed");
+  validate_snapshot(h5, final_state);
+  replace_group_content(
+      h5, file_id_, "/final", [&](hid_t group) { write_snapshot_arrays(h5, group, final_state); },
+      [&](hid_t group) { write_snapshot_attributes(h5, group, final_state); });
+  update_xdmf();
+}
+
+void CastFileWriter::write_restart(const RestartState& state) {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!is_open()) h5.fail("the cast file is closed");
+  auto check_name = [&](const std::string& name) {
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") {
+      h5.fail("restart entry '" + name + "': a name is one non-empty path component");
+    }
+  };
+  for (const auto& entry : state.f64) check_name(entry.first);
+  for (const auto& entry : state.i64) check_name(entry.first);
+  for (const auto& entry : state.u64) check_name(entry.first);
+  for (const auto& entry : state.text) check_name(entry.first);
+  const int64_t entries = static_cast<int64_t>(state.f64.size() + state.i64.size() + state.u64.size() +
+                                               state.text.size());
+  replace_group_content(h5, file_id_, "/restart", [&](hid_t group) {
+    for (const auto& [name, values] : state.f64) {
+      write_dataset(h5, group, "f64/" + name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sizeof(double),
+                    {values.size()}, values.data());
+    }
+    for (const auto& [name, values] : state.i64) {
+      write_dataset(h5, group, "i64/" + name, H5T_STD_I64LE, H5T_NATIVE_INT64, sizeof(int64_t),
+                    {values.size()}, values.data());
+    }
+    for (const auto& [name, values] : state.u64) {
+      write_dataset(h5, group, "u64/" + name, H5T_STD_U64LE, H5T_NATIVE_UINT64, sizeof(uint64_t),
+                    {values.size()}, values.data());
+    }
+    for (const auto& [name, text] : state.text) {
+      const Handle type = string_type(h5);
+      const Handle space = h5.own(H5Screate(H5S_SCALAR), H5Sclose, "cannot write restart text");
+      const Handle link = h5.own(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot write restart text");
+      h5.check(H5Pset_create_intermediate_group(link.get(), 1), "cannot write restart text");
+      const std::string path = "text/" + name;
+      const Handle dataset = h5.own(
+          H5Dcreate2(group, path.c_str(), type.get(), space.get(), link.get(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Dclose, "cannot write restart text '" + name + "'");
+      const char* value = text.c_str();
+      h5.check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &value),
+               "cannot write restart text '" + name + "'");
+    }
+  }, [&](hid_t group) { write_int64_attribute(h5, group, "entries", entries); });
+}
+
+void CastFileWriter::set_metadata(const std::string& key, const MetadataValue& value) {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!is_open()) h5.fail("the cast file is closed");
+  if (key.empty() || key == ".") h5.fail("metadata key '" + key + "' is not a valid attribute name");
+  const Handle group = open_group(h5, file_id_, "/metadata");
+  if (const double* number = std::get_if<double>(&value)) {
+    write_double_attribute(h5, group.get(), key, *number);
+  } else {
+    write_string_attribute(h5, group.get(), key, std::get<std::string>(value));
+  }
+}
+
+void CastFileWriter::flush() {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!is_open()) h5.fail("the cast file is closed");
+  flush_file(h5, file_id_);
+}
+
+void CastFileWriter::close() {
+  if (!is_open()) return;
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  const hid_t file = std::exchange(file_id_, -1);
+  const herr_t flushed = H5Fflush(file, H5F_SCOPE_GLOBAL);
+  const herr_t closed = H5Fclose(file);
+  h5.check(flushed < 0 ? flushed : closed, "cannot close the cast file");
+}
+
+void CastFileWriter::update_xdmf() {
+  if (options_.xdmf_path.empty()) return;
+  const H5 h5(path_);
+  write_xdmf_file(h5, file_id_, path_, options_.xdmf_path);
+}
+
+// ---------------------------------------------------------------- reader
+
+CastFileReader::CastFileReader(const std::string& path) : path_(path) {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  Handle file = open_cast_file(h5, H5F_ACC_RDONLY, H5P_DEFAULT);
+  snapshot_count_ = count_snapshots(h5, file.get());
+  file_id_ = file.release();
+}
+
+CastFileReader::CastFileReader(CastFileReader&& other) noexcept
+    : path_(std::move(other.path_)),
+      file_id_(std::exchange(other.file_id_, -1)),
+      snapshot_count_(other.snapshot_count_) {}
+
+CastFileReader& CastFileReader::operator=(CastFileReader&& other) noexcept {
+  if (this != &other) {
+    if (file_id_ >= 0) H5Fclose(file_id_);
+    path_ = std::move(other.path_);
+    file_id_ = std::exchange(other.file_id_, -1);
+    snapshot_count_ = other.snapshot_count_;
+  }
+  return *this;
+}
+
+CastFileReader::~CastFileReader() {
+  if (file_id_ >= 0) H5Fclose(file_id_);
+}
+
+std::vector<double> CastFileReader::snapshot_times_s() const {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  std::vector<double> times;
+  for (std::size_t i = 0; i < snapshot_count_; ++i) {
+    const std::string path = snapshot_group_path(i);
+    const Handle group = open_group(h5, file_id_, path);
+    times.push_back(read_double_attribute(h5, group.get(), "time_s", "group '" + path + "'"));
+  }
+  return times;
+}
+
+Snapshot CastFileReader::read_snapshot(std::size_t index) const {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (index >= snapshot_count_) {
+    h5.fail("no snapshot " + std::to_string(index) + " (the file has " + std::to_string(snapshot_count_) + ")");
+  }
+  return read_snapshot_group(h5, file_id_, snapshot_group_path(index));
+}
+
+bool CastFileReader::has_final() const {
+  const QuietErrors quiet;
+  return has_content(H5(path_), file_id_, "/final", "time_s");
+}
+
+Snapshot CastFileReader::read_final() const {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!has_content(h5, file_id_, "/final", "time_s")) h5.fail("no final state (the cast did not finish)");
+  return read_snapshot_group(h5, file_id_, "/final");
+}
+
+bool CastFileReader::has_restart() const {
+  const QuietErrors quiet;
+  return has_content(H5(path_), file_id_, "/restart", "entries");
+}
+
+RestartState CastFileReader::read_restart() const {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!has_content(h5, file_id_, "/restart", "entries")) h5.fail("no restart state");
+  RestartState state;
+  auto each = [&](const char* kind, auto&& read_one) {
+    const std::string path = std::string("/restart/") + kind;
+    if (!link_exists(file_id_, path)) return;
+    const Handle group = open_group(h5, file_id_, path);
+    for (const std::string& name : link_names(h5, group.get(), path)) {
+      const Handle dataset = h5.own(H5Dopen2(group.get(), name.c_str(), H5P_DEFAULT), H5Dclose,
+                                    "cannot open '" + path + "/" + name + "'");
+      read_one(name, dataset.get(), "dataset '" + path + "/" + name + "'");
+    }
+  };
+  each("f64", [&](const std::string& name, hid_t dataset, const std::string& what) {
+    state.f64[name] = read_values<double>(h5, dataset, H5T_NATIVE_DOUBLE, H5T_FLOAT, what);
+  });
+  each("i64", [&](const std::string& name, hid_t dataset, const std::string& what) {
+    state.i64[name] = read_values<int64_t>(h5, dataset, H5T_NATIVE_INT64, H5T_INTEGER, what);
+  });
+  each("u64", [&](const std::string& name, hid_t dataset, const std::string& what) {
+    state.u64[name] = read_values<uint64_t>(h5, dataset, H5T_NATIVE_UINT64, H5T_INTEGER, what);
+  });
+  each("text", [&](const std::string& name, hid_t dataset, const std::string& what) {
+    state.text[name] = read_string(h5, dataset, false, what);
+  });
+  return state;
+}
+
+std::string CastFileReader::scenario_text() const {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  if (!link_exists(file_id_, "/scenario")) h5.fail("no /scenario dataset");
+  const Handle dataset = h5.own(H5Dopen2(file_id_, "/scenario", H5P_DEFAULT), H5Dclose, "cannot open /scenario");
+  return read_string(h5, dataset.get(), false, "/scenario");
+}
+
+namespace {
+herr_t collect_attribute_name(hid_t, const char* name, const H5A_info_t*, void* names) {
+  static_cast<std::vector<std::string>*>(names)->emplace_back(name);
+  return 0;
+}
+}  // namespace
+
+Metadata CastFileReader::metadata() const {
+  const QuietErrors quiet;
+  const H5 h5(path_);
+  const Handle group = open_group(h5, file_id_, "/metadata");
+  std::vector<std::string> names;
+  hsize_t position = 0;
+  h5.check(H5Aiterate2(group.get(), H5_INDEX_NAME, H5_ITER_INC, &position, collect_attribute_name, &names),
+           "cannot list /metadata");
+  Metadata metadata;
+  for (const std::string& name : names) {
+    const std::string what = "attribute '" + name + "' of /metadata";
+    const Handle attribute = open_attribute(h5, group.get(), name, "/metadata");
+    const Handle type = h5.own(H5Aget_type(attribute.get()), H5Tclose, "cannot read " + what);
+    if (H5Tget_class(type.get()) == H5T_STRING) {
+      metadata[name] = read_string(h5, attribute.get(), true, what);
+    } else {
+      metadata[name] = read_number_attribute(h5, attribute.get(), what);
+    }
+  }
+  return metadata;
+}
+
+std::string CastFileReader::created_utc() const {
+  const QuietErrors quiet;
+  return read_string_attribute(H5(path_), file_id_, "created_utc", "the root group");
+}
+
+std::string CastFileReader::program_version() const {
+  const QuietErrors quiet;
+  return read_string_attribute(H5(path_), file_id_, "program_version", "the root group");
+}
+
+void write_xdmf(const std::string& h5_path, const std::string& xdmf_path) {
+  const QuietErrors quiet;
+  const H5 h5(h5_path);
+  const Handle file = open_cast_file(h5, H5F_ACC_RDONLY, H5P_DEFAULT);
+  write_xdmf_file(h5, file.get(), h5_path, xdmf_path);
+}
+
+}  // namespace sfrscc::io

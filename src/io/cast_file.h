@@ -1,0 +1,183 @@
+// The HDF5 cast file: one per cast, self-describing, readable with h5py and h5dump
+// (interfaces.md "Files"). Layout (format_version 1):
+//
+//   /                      attrs: format = "sfrscc_dem cast", format_version = 1 (int64),
+//                                 created_utc, program_version, coordinate_frame
+//   /scenario              the resolved scenario (YAML text, scalar UTF-8 string dataset)
+//   /metadata              attrs: arbitrary key -> double | string (e.g. element density scale)
+//   /snapshots/NNNNNN/     6-digit index from 000000; attrs time_s (double), step (int64);
+//                          one float64 dataset per array, at its path relative to the group
+//                          (elements/position, fibres/direction, orientation/tensor, ...),
+//                          each with a `units` attribute (UDUNITS spelling, "1" = dimensionless)
+//   /final/                the final state, the same layout as a snapshot
+//   /restart/{f64,i64,u64,text}/NAME   opaque engine state to continue bit-for-bit
+//   /staging/              empty except while a group is being written (see below)
+//
+// Crash safety (a kill -9 must leave every snapshot written before it readable):
+//  - every group (snapshot, final, restart) is first written completely under
+//    /staging/incoming, flushed, then moved to its place and flushed again, so a link
+//    under /snapshots never points to a half-written group, and a replaced /restart or /final
+//    is either the old or the new one;
+//  - the metadata cache never evicts (evictions disabled), so HDF5 writes metadata only during
+//    those flushes, never in the middle of writing a snapshot's data;
+//  - the file space strategy is NONE: freed space (an old restart) is never reused, so nothing
+//    that the last flushed state points to is ever overwritten. The price: each replaced
+//    restart or final state stays in the file as dead space (h5repack reclaims it).
+// The file stays in the classic format (superblock v2, not v3), which has no "file open for
+// writing" flag: a file whose writer was killed opens without h5clear.
+//
+// Not thread-safe (serial HDF5): use a writer or reader from one thread at a time. While a
+// writer has the file open, HDF5's file lock keeps other processes from opening it.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace sfrscc::io {
+
+// Missing file, not an HDF5 file, not a cast file, unsupported version, HDF5 failure, invalid
+// array: one line, starting with the file's path.
+class CastFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr const char* kCastFileFormat = "sfrscc_dem cast";
+inline constexpr int64_t kCastFileFormatVersion = 1;
+
+// Standard array paths inside a snapshot group (N elements, M fibres). The apps layer adds
+// more (the orientation field, e.g. "orientation/tensor" 27×3×3, units "1").
+namespace cast_paths {
+inline constexpr const char* kElementPosition = "elements/position";         // N×3, m
+inline constexpr const char* kElementVelocity = "elements/velocity";         // N×3, m/s
+inline constexpr const char* kElementCoreRadius = "elements/core_radius";    // N, m
+inline constexpr const char* kElementOuterRadius = "elements/outer_radius";  // N, m
+inline constexpr const char* kFibreCentroid = "fibres/centroid";             // M×3, m
+inline constexpr const char* kFibreQuaternion = "fibres/quaternion";         // M×4 (w x y z), 1
+inline constexpr const char* kFibreDirection = "fibres/direction";           // M×3 unit shaft p, 1
+inline constexpr const char* kFibreVelocity = "fibres/velocity";             // M×3, m/s
+}  // namespace cast_paths
+
+// One float64 array (row-major, C order), e.g. shape {N, 3}. data.size() == product of shape.
+struct Array {
+  std::vector<uint64_t> shape;
+  std::vector<double> data;
+  std::string units;  // required: "m", "m/s", "kg", "1" (dimensionless), ...
+};
+
+// A state of the cast at one time. Arrays are keyed by their path relative to the snapshot
+// group: one or more components of [A-Za-z0-9_.-] separated by '/'.
+struct Snapshot {
+  double time_s = 0.0;
+  int64_t step = 0;
+  std::map<std::string, Array> arrays;
+};
+
+// Everything the engine needs to continue bit-for-bit (contact histories, RNG state, pour
+// state, step...): named arrays, stored exactly (no conversion).
+struct RestartState {
+  std::map<std::string, std::vector<double>> f64;
+  std::map<std::string, std::vector<int64_t>> i64;
+  std::map<std::string, std::vector<uint64_t>> u64;
+  std::map<std::string, std::string> text;
+};
+
+using MetadataValue = std::variant<double, std::string>;
+using Metadata = std::map<std::string, MetadataValue>;
+
+// "sfrscc_dem <package version>", the default program_version of new files.
+std::string default_program_version();
+
+struct CastFileOptions {
+  // Non-empty: the XDMF sidecar rewritten after every snapshot and final state.
+  std::string xdmf_path;
+  std::string program_version = default_program_version();
+};
+
+class CastFileWriter {
+ public:
+  // Creates (truncates) the file and writes the root attributes, /scenario and /metadata.
+  CastFileWriter(const std::string& path, const std::string& scenario_yaml_text,
+                 const Metadata& metadata, CastFileOptions options = {});
+  // Reopens a cast file to continue it (after a restart or a crash): snapshot numbering
+  // continues after the last complete snapshot; a group left half-written in /staging by a
+  // crash is dropped.
+  static CastFileWriter open_append(const std::string& path, CastFileOptions options = {});
+
+  CastFileWriter(CastFileWriter&& other) noexcept;
+  CastFileWriter& operator=(CastFileWriter&& other) noexcept;
+  CastFileWriter(const CastFileWriter&) = delete;
+  CastFileWriter& operator=(const CastFileWriter&) = delete;
+  ~CastFileWriter();  // closes; an error there is printed to stderr (destructors must not throw)
+
+  // Writes /snapshots/NNNNNN and flushes (H5Fflush, global scope). Returns its index.
+  std::size_t append_snapshot(const Snapshot& snapshot);
+  // Writes (or replaces) /final and flushes.
+  void write_final(const Snapshot& final_state);
+  // Writes (or replaces) /restart and flushes; the previous one stays valid until then.
+  void write_restart(const RestartState& state);
+  // Adds or replaces one /metadata attribute (written at the next flush).
+  void set_metadata(const std::string& key, const MetadataValue& value);
+
+  std::size_t snapshot_count() const { return snapshot_count_; }
+  const std::string& path() const { return path_; }
+  bool is_open() const { return file_id_ >= 0; }
+  void flush();
+  void close();
+
+ private:
+  CastFileWriter(std::string path, CastFileOptions options, int64_t file_id,
+                 std::size_t snapshot_count);
+  void update_xdmf();
+
+  std::string path_;
+  CastFileOptions options_;
+  int64_t file_id_ = -1;  // hid_t (int64_t in HDF5 >= 1.10), kept out of this header
+  std::size_t snapshot_count_ = 0;
+};
+
+class CastFileReader {
+ public:
+  // Opens read-only; checks that it is an sfrscc_dem cast file of a supported version.
+  explicit CastFileReader(const std::string& path);
+  CastFileReader(CastFileReader&& other) noexcept;
+  CastFileReader& operator=(CastFileReader&& other) noexcept;
+  CastFileReader(const CastFileReader&) = delete;
+  CastFileReader& operator=(const CastFileReader&) = delete;
+  ~CastFileReader();
+
+  std::size_t snapshot_count() const { return snapshot_count_; }
+  std::vector<double> snapshot_times_s() const;  // without reading the arrays
+  Snapshot read_snapshot(std::size_t index) const;
+  bool has_final() const;
+  Snapshot read_final() const;
+  bool has_restart() const;
+  RestartState read_restart() const;
+  std::string scenario_text() const;
+  Metadata metadata() const;
+  std::string created_utc() const;
+  std::string program_version() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int64_t file_id_ = -1;
+  std::size_t snapshot_count_ = 0;
+};
+
+// "/snapshots/000042" for index 42.
+std::string snapshot_group_path(std::size_t index);
+
+// Writes an XDMF 3 file that ParaView opens as a time series of the cast file's snapshots
+// (and its final state, when later than the last snapshot): the elements as a Polyvertex point
+// set with the attributes outer_radius, core_radius and velocity, the fibres as points at their
+// centroids with the vector attribute direction (and velocity). The XDMF references the
+// datasets in the HDF5 file by a path relative to the XDMF's folder. Written to a temporary
+// file and renamed, so a reader never sees half a file.
+void write_xdmf(const std::string& h5_path, const std::string& xdmf_path);
+
+}  // namespace sfrscc::io

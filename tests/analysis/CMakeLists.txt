@@ -1,0 +1,10 @@
+sfrscc_add_gtest(sfrscc_analysis_test
+  SOURCES
+    orientation_test.cc
+    regions_test.cc
+    histogram_test.cc
+    inductive_test.cc
+    ellipse_test.cc
+    report_test.cc
+  LIBS sfrscc_analysis
+  LABELS analysis)

@@ -1,0 +1,172 @@
+// A whole cast end to end on a tiny inline scenario: the cast file, restart equality,
+// determinism, and a kill -9 in the middle of a real sfrscc_cast process.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "apps/cast.h"
+
+extern char** environ;
+
+namespace sfrscc::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A 40 mm mould, sand-sized elements, six short straight fibres, poured in ~0.1 s.
+const char* kTinyScenario = R"(
+name: tiny
+seed: 3
+mix: {cement_kg_per_m3: 425, sand_0_5_kg_per_m3: 1325, sand_5_10_kg_per_m3: 150, gravel_10_20_kg_per_m3: 250,
+      water_kg_per_m3: 200, superplasticizer_kg_per_m3: 4.5, activator_kg_per_m3: 5.85, fibres_kg_per_m3: 60}
+gradation:
+  fractions:
+    - {name: sand, d_min_mm: 5, d_max_mm: 10, mix_component: sand_5_10, density_kg_per_m3: 2650, distribution: mass_uniform}
+  paste_layer_mm: 3.0
+fibre: {shape: straight, length_mm: 20, diameter_mm: 0.75, spheres: 43, count: 6}
+formwork: {size_mm: [40, 40, 40], open_top: true}
+inlet: {centre_mm: [20, 20], height_mm: 60, radius_mm: 12, flow_rate_l_per_s: 0.4}
+time: {dt_s: auto, max_time_s: 0.25, settle_kinetic_energy_J: 2.0e-6, settle_hold_s: 0.02}
+output: {snapshot_period_s: 0.02, images: false, grid: [2, 2, 2], xdmf: true}
+)";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sfrscc_cast_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+io::Snapshot run_to_end(const fs::path& dir, int64_t stop_after_blocks = -1) {
+  const io::Scenario s = io::parse_scenario(kTinyScenario, "tiny.yaml");
+  Cast cast(s, io::to_yaml(s));
+  RunOptions opt;
+  opt.out_dir = dir.string();
+  std::atomic<bool> stop{false};
+  int64_t blocks = 0;
+  opt.on_step_block = [&](const Cast&) {
+    if (stop_after_blocks >= 0 && ++blocks >= stop_after_blocks) stop = true;
+  };
+  const RunResult r = run_cast(cast, opt, &stop);
+  EXPECT_EQ(r.interrupted, stop_after_blocks >= 0);
+  return cast.snapshot();
+}
+
+void expect_identical(const io::Snapshot& a, const io::Snapshot& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.time_s, b.time_s);
+  ASSERT_EQ(a.arrays.size(), b.arrays.size());
+  for (const auto& [name, arr] : a.arrays) {
+    ASSERT_TRUE(b.arrays.count(name)) << name;
+    EXPECT_EQ(arr.shape, b.arrays.at(name).shape) << name;
+    EXPECT_TRUE(arr.data == b.arrays.at(name).data) << name << " differs";
+  }
+}
+
+TEST(Cast, TinyCastEndToEnd) {
+  const fs::path dir = fresh_dir("e2e");
+  run_to_end(dir);
+  io::CastFileReader r((dir / "cast.h5").string());
+  ASSERT_TRUE(r.has_final());
+  EXPECT_GE(r.snapshot_count(), 2u);
+  EXPECT_TRUE(fs::exists(dir / "cast.xdmf"));
+  const io::Snapshot f = r.read_final();
+  const io::Scenario s = io::parse_scenario(r.scenario_text(), "from file");
+  EXPECT_EQ(s.name, "tiny");
+  // Everything poured: the configured fibre count, the elements' mass equals the mix's.
+  const auto& centroid = f.arrays.at(io::cast_paths::kFibreCentroid);
+  EXPECT_EQ(centroid.shape[0], 6u);
+  const auto meta = r.metadata();
+  const double n_el = std::get<double>(meta.at("element_count"));
+  EXPECT_EQ(double(f.arrays.at(io::cast_paths::kElementPosition).shape[0]), n_el);
+  // All bodies inside the mould (open top: up to a few elements' height above it).
+  const auto& x = f.arrays.at(io::cast_paths::kElementPosition).data;
+  const auto& rc = f.arrays.at(io::cast_paths::kElementCoreRadius).data;
+  for (size_t i = 0; i < rc.size(); ++i) {
+    for (int a = 0; a < 2; ++a) {
+      EXPECT_GE(x[3 * i + a], rc[i]) << "element " << i;
+      EXPECT_LE(x[3 * i + a], 0.04 - rc[i]) << "element " << i;
+    }
+    EXPECT_GE(x[3 * i + 2], rc[i]);
+    EXPECT_LE(x[3 * i + 2], 0.04 + 0.03);
+  }
+  for (size_t f_i = 0; f_i < centroid.shape[0]; ++f_i) {
+    for (int a = 0; a < 2; ++a) {
+      EXPECT_GT(centroid.data[3 * f_i + a], 0.0);
+      EXPECT_LT(centroid.data[3 * f_i + a], 0.04);
+    }
+    EXPECT_GT(centroid.data[3 * f_i + 2], 0.0);
+  }
+  // The orientation field is stored with the snapshot: trace 1.
+  const auto& t = f.arrays.at("orientation/tensor").data;
+  EXPECT_NEAR(t[0] + t[4] + t[8], 1.0, 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST(Cast, RestartContinuesBitForBit) {
+  const fs::path a = fresh_dir("straight"), b = fresh_dir("restarted");
+  const io::Snapshot straight = run_to_end(a);
+  run_to_end(b, 7);  // interrupted after 7 blocks (mid-pour), restart state written
+  {
+    const io::Scenario s = io::parse_scenario(kTinyScenario, "tiny.yaml");
+    Cast cast(s, io::to_yaml(s));
+    RunOptions opt;
+    opt.out_dir = b.string();
+    opt.resume = true;
+    run_cast(cast, opt);
+    expect_identical(straight, cast.snapshot());
+  }
+  io::CastFileReader r((b / "cast.h5").string());
+  EXPECT_TRUE(r.has_final());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Cast, DeterministicForSameSeedAndThreads) {
+  const fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b");
+  expect_identical(run_to_end(a), run_to_end(b));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Cast, KillMinus9LeavesEarlierSnapshotsReadable) {
+  const fs::path dir = fresh_dir("kill");
+  fs::create_directories(dir);
+  const std::string scenario = (fs::path(SFRSCC_SCENARIO_DIR) / "quick.yaml").string();
+  const std::string out = (dir / "out").string();
+  const char* argv[] = {SFRSCC_CAST_EXE, "--scenario", scenario.c_str(), "--out", out.c_str(), nullptr};
+  pid_t pid = 0;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  ASSERT_EQ(posix_spawn(&pid, SFRSCC_CAST_EXE, &fa, nullptr, const_cast<char**>(argv), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  // Let it write a few snapshots (the file grows per snapshot), then kill it hard.
+  const fs::path h5 = fs::path(out) / "cast.h5";
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (fs::exists(h5) && fs::file_size(h5) > 200000) break;
+  }
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  io::CastFileReader r(h5.string());
+  ASSERT_GE(r.snapshot_count(), 1u);
+  for (size_t i = 0; i < r.snapshot_count(); ++i) {
+    const io::Snapshot s = r.read_snapshot(i);
+    EXPECT_TRUE(s.arrays.count(io::cast_paths::kElementPosition)) << "snapshot " << i;
+  }
+  EXPECT_FALSE(r.has_final());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sfrscc::apps

@@ -1,0 +1,307 @@
+// sfrscc_dem_node end to end: a private `rosmaster --core` on a free loopback port with its own
+// ROS_HOME, the node on the quick scenario, and subscribers checking what interfaces.md promises.
+// Every wait is bounded; everything started here is stopped here (by PID).
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <geometry_msgs/PoseArray.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Image.h>
+#include <std_srvs/Trigger.h>
+
+#include "sfrscc_dem/CastStatus.h"
+#include "sfrscc_dem/OrientationField.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+int free_port() {
+  const int s = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  if (bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return -1;
+  socklen_t len = sizeof a;
+  getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
+  close(s);
+  return ntohs(a.sin_port);
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t def;
+  sigemptyset(&def);
+  sigaddset(&def, SIGINT);
+  sigaddset(&def, SIGTERM);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  return rc == 0 ? pid : -1;
+}
+
+// Waits up to timeout_s for pid; returns its wait status or -1 if it is still running.
+int wait_for(pid_t pid, double timeout_s) {
+  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+  int st = 0;
+  while (Clock::now() < until) {
+    const pid_t r = waitpid(pid, &st, WNOHANG);
+    if (r == pid) return st;
+    if (r < 0) return 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return -1;
+}
+
+void stop(pid_t& pid, int sig) {
+  if (pid <= 0) return;
+  kill(pid, sig);
+  if (wait_for(pid, 10) < 0) {
+    kill(pid, SIGKILL);
+    wait_for(pid, 5);
+  }
+  pid = -1;
+}
+
+bool wait_until(const std::function<bool()>& cond, double timeout_s) {
+  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < until) {
+    if (cond()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return cond();
+}
+
+struct Seen {
+  std::mutex m;
+  std::map<double, size_t> poses;    // stamp -> fibres in the PoseArray
+  std::map<double, uint32_t> status; // stamp -> fibre_count
+  std::vector<std::string> phases;
+  bool done = false;
+  double status_time = -1;
+  double trace_error = 0;
+  int orientations = 0;
+  double clock_min = 1e9, clock_max = -1;
+  int images = 0, blank_images = 0, wrong_size = 0;
+  size_t max_poses = 0;
+};
+
+// One master and one roscpp client per process (roscpp cannot be initialised twice); a fresh
+// node per test.
+class NodeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = fs::temp_directory_path() / ("sfrscc_ros_test_" + std::to_string(getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_ / "ros_home");
+    port_ = free_port();
+    if (port_ <= 0) return;
+    const std::string uri = "http://127.0.0.1:" + std::to_string(port_);
+    setenv("ROS_MASTER_URI", uri.c_str(), 1);
+    setenv("ROS_IP", "127.0.0.1", 1);
+    setenv("ROS_HOME", (tmp_ / "ros_home").c_str(), 1);
+    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+    unsetenv("ROS_NAMESPACE");
+    unsetenv("ROS_LOG_DIR");
+    master_ = spawn({"/usr/bin/python3", "/usr/bin/rosmaster", "--core", "-p", std::to_string(port_)});
+    if (master_ <= 0) return;
+    int argc = 1;
+    char name[] = "ros_node_test";
+    char* argv[] = {name, nullptr};
+    ros::init(argc, argv, "sfrscc_node_test", ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
+    master_up_ = wait_until([] { return ros::master::check(); }, 20);
+  }
+  static void TearDownTestSuite() {
+    if (ros::isStarted()) ros::shutdown();
+    stop(master_, SIGTERM);
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+  }
+  void SetUp() override {
+    ASSERT_GT(master_, 0) << "rosmaster could not be started";
+    ASSERT_TRUE(master_up_) << "rosmaster did not answer on port " << port_;
+  }
+  void TearDown() override { stop(node_, SIGINT); }
+
+  pid_t start_node(const fs::path& out, double image_period) {
+    return spawn({SFRSCC_NODE_EXE, "__name:=sfrscc_dem_node",
+                  std::string("_scenario:=") + SFRSCC_SCENARIO_DIR + "/quick.yaml", "_output_dir:=" + out.string(),
+                  "_publish_period:=0.01", "_image_period:=" + std::to_string(image_period), "_publish_clock:=true",
+                  "_threads:=2", "_linger:=3.0"});
+  }
+
+  static inline fs::path tmp_;
+  static inline int port_ = 0;
+  static inline pid_t master_ = -1;
+  static inline bool master_up_ = false;
+  pid_t node_ = -1;
+};
+
+TEST_F(NodeTest, PublishesTheCastAndEndsWithDone) {
+  Seen seen;
+  ros::NodeHandle nh;
+  const std::string ns = "/sfrscc_dem_node/";
+  auto s_poses = nh.subscribe<geometry_msgs::PoseArray>(ns + "fibres/poses", 100, [&](const geometry_msgs::PoseArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(seen.m);
+    seen.poses[m->header.stamp.toSec()] = m->poses.size();
+    seen.max_poses = std::max(seen.max_poses, m->poses.size());
+    EXPECT_EQ(m->header.frame_id, "formwork");
+  });
+  auto s_status = nh.subscribe<sfrscc_dem::CastStatus>(ns + "status", 100, [&](const sfrscc_dem::CastStatus::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(seen.m);
+    seen.status[m->header.stamp.toSec()] = m->fibre_count;
+    if (seen.phases.empty() || seen.phases.back() != m->phase) seen.phases.push_back(m->phase);
+    seen.status_time = m->sim_time_s;
+    if (m->phase == "done") seen.done = true;
+  });
+  auto s_orient = nh.subscribe<sfrscc_dem::OrientationField>(ns + "orientation", 100, [&](const sfrscc_dem::OrientationField::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(seen.m);
+    if (m->fibre_count == 0) return;
+    ++seen.orientations;
+    seen.trace_error = std::max(seen.trace_error, std::abs(m->tensor[0] + m->tensor[4] + m->tensor[8] - 1.0));
+    EXPECT_EQ(m->regions.size(), size_t(m->grid[0]) * m->grid[1] * m->grid[2]);
+  });
+  auto s_clock = nh.subscribe<rosgraph_msgs::Clock>("/clock", 100, [&](const rosgraph_msgs::Clock::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(seen.m);
+    seen.clock_min = std::min(seen.clock_min, m->clock.toSec());
+    seen.clock_max = std::max(seen.clock_max, m->clock.toSec());
+  });
+  auto s_image = nh.subscribe<sensor_msgs::Image>(ns + "image/top", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(seen.m);
+    ++seen.images;
+    if (m->width != 256 || m->height != 256 || m->encoding != "rgba8" || m->step != m->width * 4 ||
+        m->data.size() != size_t(m->step) * m->height)
+      ++seen.wrong_size;
+    bool blank = true;
+    for (size_t i = 4; i < m->data.size() && blank; ++i) blank = m->data[i] == m->data[i % 4];
+    if (blank) ++seen.blank_images;
+  });
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+
+  const fs::path out = tmp_ / "out";
+  node_ = start_node(out, 0.1);
+  ASSERT_GT(node_, 0);
+
+  // Services, once fibres are in the mould.
+  ASSERT_TRUE(wait_until([&] { std::lock_guard<std::mutex> l(seen.m); return seen.max_poses > 0 || seen.done; }, 60))
+      << "no fibres published";
+  for (const char* srv : {"pause", "resume", "snapshot"}) {
+    ASSERT_TRUE(ros::service::waitForService(ns + srv, ros::Duration(10))) << srv;
+  }
+  std_srvs::Trigger t;
+  {
+    ASSERT_TRUE(ros::service::call(ns + "pause", t));
+    EXPECT_TRUE(t.response.success);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the block in flight end
+    double before;
+    {
+      std::lock_guard<std::mutex> l(seen.m);
+      before = seen.status_time;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    {
+      std::lock_guard<std::mutex> l(seen.m);
+      if (!seen.done) EXPECT_EQ(seen.status_time, before) << "the cast advanced while paused";
+    }
+    ASSERT_TRUE(ros::service::call(ns + "snapshot", t));
+    EXPECT_TRUE(t.response.success) << t.response.message;
+    ASSERT_TRUE(ros::service::call(ns + "resume", t));
+    EXPECT_TRUE(t.response.success);
+  }
+
+  ASSERT_TRUE(wait_until([&] { std::lock_guard<std::mutex> l(seen.m); return seen.done; }, 75)) << "no status \"done\"";
+  const int st = wait_for(node_, 15);
+  ASSERT_GE(st, 0) << "node still running after done";
+  node_ = -1;
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "node exit status " << st;
+  spinner.stop();
+
+  std::lock_guard<std::mutex> l(seen.m);
+  // Poses and status of the same frame (same stamp) agree on the fibre count.
+  int matched = 0, matched_nonzero = 0;
+  for (const auto& [stamp, n] : seen.poses) {
+    const auto it = seen.status.find(stamp);
+    if (it == seen.status.end()) continue;
+    EXPECT_EQ(n, it->second) << "at t = " << stamp;
+    ++matched;
+    if (n > 0) ++matched_nonzero;
+  }
+  EXPECT_GT(matched, 3);
+  EXPECT_GT(matched_nonzero, 0);
+  EXPECT_GT(seen.orientations, 0);
+  EXPECT_LT(seen.trace_error, 1e-9);
+  EXPECT_GT(seen.clock_max, seen.clock_min);
+  EXPECT_GT(seen.images, 0);
+  EXPECT_EQ(seen.wrong_size, 0);
+  EXPECT_EQ(seen.blank_images, 0);
+  EXPECT_EQ(seen.phases.back(), "done");
+  EXPECT_TRUE(fs::exists(out / "cast.h5"));
+  bool snapshot_dir = false;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename().string().rfind("snapshot_t", 0) == 0 && fs::exists(e.path() / "top.png")) snapshot_dir = true;
+  EXPECT_TRUE(snapshot_dir) << "snapshot images not written into " << out;
+  std::string phases;
+  for (const auto& p : seen.phases) phases += p + " ";
+  std::cout << "phases: " << phases << "| frames " << seen.status.size() << ", images " << seen.images << ", clock "
+            << seen.clock_min << " .. " << seen.clock_max << " s\n";
+}
+
+TEST_F(NodeTest, SigintStopsTheCastAndPublishesDone) {
+  std::atomic<bool> done{false};
+  std::atomic<int> frames{0};
+  ros::NodeHandle nh;
+  auto s_status = nh.subscribe<sfrscc_dem::CastStatus>("/sfrscc_dem_node/status", 100,
+                                                        [&](const sfrscc_dem::CastStatus::ConstPtr& m) {
+                                                          ++frames;
+                                                          if (m->phase == "done") done = true;
+                                                        });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const fs::path out = tmp_ / "out_sigint";
+  node_ = start_node(out, 0);
+  ASSERT_GT(node_, 0);
+  ASSERT_TRUE(wait_until([&] { return frames >= 3 || done; }, 60));
+  EXPECT_FALSE(done) << "the quick cast ended before it could be interrupted";
+  kill(node_, SIGINT);
+  EXPECT_TRUE(wait_until([&] { return done.load(); }, 20)) << "no status \"done\" after SIGINT";
+  const int st = wait_for(node_, 15);
+  ASSERT_GE(st, 0);
+  node_ = -1;
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "node exit status " << st;
+  EXPECT_TRUE(fs::exists(out / "cast.h5"));
+  spinner.stop();
+}
+
+}  // namespace
