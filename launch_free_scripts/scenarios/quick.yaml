@@ -38,15 +38,15 @@ formwork:
 inlet:
   centre_mm: [30, 30]
   height_mm: 120
-  radius_mm: 15
-  flow_rate_l_per_s: 1.5            # the 0.216 L mould in ≈ 0.15 s
+  radius_mm: 25
+  flow_rate_l_per_s: 0.8            # the 0.216 L mould in ≈ 0.3 s (the inlet congests a little)
   pour_volume_l: auto
   schedule: []
 
 time:
   dt_s: auto
-  max_time_s: 0.3
-  settle_kinetic_energy_J: 1.0e-6
+  max_time_s: 0.8
+  settle_kinetic_energy_J: 1.0e-5
   settle_hold_s: 0.05
 
 output:

@@ -96,7 +96,7 @@ contact:
     k_num_N_per_m: 2000             # stiff numerical spring in series (return mapping)
     tension_fraction: 1             # number in [0, 1]: share of bond_n carried in tension (0: compression only)
     paste_film_mm: 0                # number in [0, 50] mm: paste film around the steel (ball–clump: the element's layer)
-    k_hard_N_per_m: 2.0e4           # hard limit behind the paste: here the element's aggregate core
+    k_hard_N_per_m: 1.0e4           # hard limit behind the paste: here the element's aggregate core
   clump_clump:                      # fibre–fibre: Bingham
     bond_n_N: 2.0e-5
     c_n_N_s_per_m: 0.01

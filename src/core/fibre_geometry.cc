@@ -95,11 +95,11 @@ FibreGeometry FibreGeometry::build(const FibreShape& s) {
   return g;
 }
 
-void FibreGeometry::update_effective_mass() {
-  const Mat3 inv_inertia = principal_inertia_kg_m2.cwiseInverse().asDiagonal();
+namespace {
+double min_effective_mass(const std::vector<Vec3>& members, double sphere_radius_m, double mass_kg, const Mat3& inv_inertia) {
   double m_eff_min = mass_kg;
   const Vec3 offsets[5] = {Vec3::Zero(), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
-  for (const auto& c : member_m) {
+  for (const auto& c : members) {
     for (const auto& o : offsets) {
       const Vec3 r = c + sphere_radius_m * o;
       const Mat3 a = skew(r).transpose() * inv_inertia * skew(r);
@@ -107,7 +107,15 @@ void FibreGeometry::update_effective_mass() {
       m_eff_min = std::min(m_eff_min, 1.0 / (1.0 / mass_kg + lambda_max));
     }
   }
-  min_effective_mass_kg = m_eff_min;
+  return m_eff_min;
+}
+}  // namespace
+
+void FibreGeometry::update_effective_mass() {
+  Vec3 inv = principal_inertia_kg_m2.cwiseInverse();
+  min_effective_mass_kg = min_effective_mass(member_m, sphere_radius_m, mass_kg, inv.asDiagonal());
+  inv.x() = 0;  // frozen spin: no response about the shaft
+  min_effective_mass_frozen_spin_kg = min_effective_mass(member_m, sphere_radius_m, mass_kg, inv.asDiagonal());
 }
 
 int fibre_count_for_dosage(double dosage_kg_per_m3, double volume_m3, const FibreGeometry& g) {

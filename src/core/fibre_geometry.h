@@ -39,6 +39,10 @@ struct FibreGeometry {
   // Smallest effective mass a contact on the sphere surfaces can see,
   // min over members of 1/(1/m + max_n (r x n)^T I^-1 (r x n)): enters the stable time step.
   double min_effective_mass_kg = 0;
+  // The same with the spin about the shaft frozen (I_x -> infinity): the hooks' 1.4 mm offset
+  // about an axis of tiny inertia is the stiffest rotational mode of the clump; frozen, the
+  // limit is about m/4 (a tip) and the stable time step about twice as large.
+  double min_effective_mass_frozen_spin_kg = 0;
 
   static FibreGeometry build(const FibreShape& shape);
   // Recompute min_effective_mass_kg after mass or inertia were overridden (benchmark conventions).

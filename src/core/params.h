@@ -56,7 +56,7 @@ struct BinghamHookeParams {
 struct SfrsccContactParams {
   SixZoneParams ball_ball{};
   KelvinParams ball_wall{1.0e4, 0.7};
-  BinghamParams ball_clump{5.0e-5, 0.02, 2.0e3, 1.0, 0.0, 2.0e4};
+  BinghamParams ball_clump{5.0e-5, 0.02, 2.0e3, 1.0, 0.0, 1.0e4};
   BinghamParams clump_clump{2.0e-5, 0.01, 2.0e3, 0.0, 0.25e-3, 5.0e3};
   BinghamParams clump_wall{2.0e-5, 0.01, 2.0e3, 0.0, 0.25e-3, 1.0e4};
   BinghamHookeParams tangential_ball_ball{};

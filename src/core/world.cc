@@ -141,7 +141,9 @@ double World::stable_time_step_s() const {
   if (!std::isfinite(m_elem) && !elements_.mass_kg.empty())
     m_elem = *std::min_element(elements_.mass_kg.begin(), elements_.mass_kg.end());
   const bool have_f = !fibres_.position_m.empty();
-  const double m_fib = have_f ? fibre_geometry_.min_effective_mass_kg : std::numeric_limits<double>::infinity();
+  const double m_fib = !have_f ? std::numeric_limits<double>::infinity()
+                       : config_.resolve_fibre_spin ? fibre_geometry_.min_effective_mass_kg
+                                                    : fibre_geometry_.min_effective_mass_frozen_spin_kg;
   const bool have_e = std::isfinite(m_elem);
   // Tangential springs act at the surface of a rolling sphere: effective mass 2m/7.
   const double mt_elem = 2.0 * m_elem / 7.0;
@@ -259,10 +261,17 @@ void World::kick(double h) {
   }
   const double m_f = fibre_geometry_.mass_kg;
   auto& F = fibres_;
+  const bool spin = config_.resolve_fibre_spin;
 #pragma omp parallel for schedule(static) if (nf > kParallelMin)
   for (long f = 0; f < nf; ++f) {
     F.velocity_m_per_s[f] += h / m_f * F.force_N[f];
     F.angular_momentum_N_m_s[f] += h * F.torque_N_m[f];
+    if (!spin) {
+      // Frozen spin: the axial angular momentum I_x w_x of a wire is negligible (I_x tiny), so
+      // L keeps no component along the shaft p; the axial torque goes into the constraint.
+      const Vec3 p = F.orientation[f] * Vec3::UnitX();
+      F.angular_momentum_N_m_s[f] -= p * p.dot(F.angular_momentum_N_m_s[f]);
+    }
   }
 }
 
@@ -353,7 +362,8 @@ double World::kinetic_energy_J() const {
           0.5 * elements_.inertia_kg_m2[e] * elements_.angular_velocity_rad_per_s[e].squaredNorm();
   const Vec3 inv_I = fibre_geometry_.principal_inertia_kg_m2.cwiseInverse();
   for (size_t f = 0; f < fibres_.size(); ++f) {
-    const Vec3 body_L = fibres_.orientation[f].conjugate() * fibres_.angular_momentum_N_m_s[f];
+    Vec3 body_L = fibres_.orientation[f].conjugate() * fibres_.angular_momentum_N_m_s[f];
+    if (!config_.resolve_fibre_spin) body_L.x() = 0;
     ke += 0.5 * fibre_geometry_.mass_kg * fibres_.velocity_m_per_s[f].squaredNorm() +
           0.5 * body_L.dot(body_L.cwiseProduct(inv_I));
   }

@@ -38,7 +38,11 @@ struct WorldConfig {
   double skin_m = 0.5e-3;       // Verlet skin: pairs closer than this are kept between rebuilds
   int fibre_chunk_spheres = 16;  // fibre spheres per broad-phase proxy
   double dt_safety = 0.3;        // stable limit = safety * (critical step of the stiffest contact)
-  bool resolve_fibre_spin = true;  // axial spin of fibres integrated (true) or frozen (false)
+  // Axial spin of the fibres: integrated (true; needed for torque-free precession tests) or
+  // frozen (false; the default for casts: spin about the shaft does not change the fibre
+  // direction p, and its tiny inertia, ~1e-3 of the transverse one with the hooks, would halve
+  // the stable time step). Frozen: L keeps no component along p (projected out at each kick).
+  bool resolve_fibre_spin = false;
 };
 
 struct ElementArrays {

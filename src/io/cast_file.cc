@@ -43,10 +43,14 @@ constexpr unsigned kSnapshotNameLength = 6;
 constexpr unsigned kContentLinksReserved = 32;
 constexpr unsigned kContentNameLength = 16;
 // Arrays of at least this size are chunked with shuffle + deflate (toolchain.md: 2.3:1 on cast
-// states); below it the chunk index costs about what compression saves.
+// states, which hold many exact zeros and repeated values); below it the chunk index costs
+// about what compression saves.
 constexpr std::size_t kCompressMinBytes = 8192;
 constexpr std::size_t kChunkMaxBytes = std::size_t{1} << 20;
-constexpr unsigned kDeflateLevel = 4;  // most of level 9's ratio at a fraction of its time
+// After the byte shuffle the gain is in the sign/exponent bytes and the zeros, which level 1
+// already finds: measured on 2,000 elements + 1,500 fibres, level 4 took 20 % longer for a
+// ratio within 0.6 % of level 1's.
+constexpr unsigned kDeflateLevel = 1;
 
 // Owns one HDF5 identifier.
 class Handle {
@@ -482,16 +486,18 @@ void commit_new_group(const H5& h5, hid_t file, const std::string& path, Fill&& 
   flush_file(h5, file);
 }
 
-// New content for a permanent group (/final, /restart): staged, then the group's old links
-// are replaced by hard links to the staged children in one header update, and set_attributes
-// writes the group's attributes in the same update. The old content becomes unreachable (its
-// space is never reused, so a crash cannot damage what the last flush pointed to).
+// New content for a permanent group (/final, /restart): staged, then set_attributes writes
+// the group's attributes and its old links are replaced by hard links to the staged children,
+// all in one update of the group's header. The old content is freed last and the flush
+// follows before anything is allocated again, so its space is reused only once no flushed
+// state points to it any more.
 template <typename Fill, typename SetAttributes>
 void replace_group_content(const H5& h5, hid_t file, const std::string& path, Fill&& fill,
                            SetAttributes&& set_attributes) {
   {
     const Handle staged = stage_group(h5, file, std::forward<Fill>(fill));
     const Handle group = open_group(h5, file, path);
+    set_attributes(group.get());
     for (const std::string& name : link_names(h5, group.get(), path)) {
       h5.check(H5Ldelete(group.get(), name.c_str(), H5P_DEFAULT), "cannot replace '" + path + "/" + name + "'");
     }
@@ -499,7 +505,6 @@ void replace_group_content(const H5& h5, hid_t file, const std::string& path, Fi
       h5.check(H5Lcreate_hard(staged.get(), name.c_str(), group.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                "cannot link '" + path + "/" + name + "'");
     }
-    set_attributes(group.get());
   }  // closing the staged group deletes it; its children live on under path
   flush_file(h5, file);
 }
@@ -515,6 +520,16 @@ void create_reserved_group(const H5& h5, hid_t file, const std::string& path, un
   h5.check(H5Pset_link_phase_change(create.get(), 65535, 65535), what);
   h5.check(H5Pset_est_link_info(create.get(), links, name_length), what);
   h5.own(H5Gcreate2(file, path.c_str(), H5P_DEFAULT, create.get(), H5P_DEFAULT), H5Gclose, what);
+}
+
+void write_metadata(const H5& h5, hid_t file, const std::string& key, const MetadataValue& value) {
+  if (key.empty() || key == ".") h5.fail("metadata key '" + key + "' is not a valid attribute name");
+  const Handle group = open_group(h5, file, "/metadata");
+  if (const double* number = std::get_if<double>(&value)) {
+    write_double_attribute(h5, group.get(), key, *number);
+  } else {
+    write_string_attribute(h5, group.get(), key, std::get<std::string>(value));
+  }
 }
 
 // ---------------------------------------------------------------- opening and checking
@@ -535,9 +550,9 @@ Handle writer_access_properties(const H5& h5) {
   h5.check(H5Pset_mdc_config(access.get(), &config), what);
   // The 1.8 object format: groups keep their links in their own header (compact storage, see
   // create_reserved_group) and every metadata block carries a checksum, so a torn block is
-  // reported instead of read as garbage. Up to 1.10 for the file space strategy NONE; not the
-  // 1.10 superblock v3, whose "open for writing" flag would need h5clear after a crash.
-  h5.check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_V110), what);
+  // reported instead of read as garbage. Not the 1.10 format: its superblock v3 carries an
+  // "open for writing" flag that would make a crashed file unreadable without h5clear.
+  h5.check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), what);
   return access;
 }
 
@@ -737,12 +752,8 @@ CastFileWriter::CastFileWriter(const std::string& path, const std::string& scena
     : path_(path), options_(std::move(options)) {
   const QuietErrors quiet;
   const H5 h5(path_);
-  const Handle create = h5.own(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "cannot set up file creation");
-  // Space freed by a replaced restart is never reused (see cast_file.h, crash safety).
-  h5.check(H5Pset_file_space_strategy(create.get(), H5F_FSPACE_STRATEGY_NONE, false, 1),
-           "cannot set up file creation");
   const Handle access = writer_access_properties(h5);
-  Handle file = h5.own(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, create.get(), access.get()), H5Fclose,
+  Handle file = h5.own(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
                        "cannot create cast file");
   const hid_t root = file.get();
   write_string_attribute(h5, root, "format", kCastFileFormat);
@@ -766,9 +777,9 @@ CastFileWriter::CastFileWriter(const std::string& path, const std::string& scena
   create_reserved_group(h5, root, "/snapshots", kSnapshotLinksReserved, kSnapshotNameLength);
   create_reserved_group(h5, root, "/final", kContentLinksReserved, kContentNameLength);
   create_reserved_group(h5, root, "/restart", kContentLinksReserved, kContentNameLength);
+  for (const auto& [key, value] : metadata) write_metadata(h5, root, key, value);
+  flush_file(h5, root);
   file_id_ = file.release();
-  for (const auto& [key, value] : metadata) set_metadata(key, value);
-  flush();
 }
 
 CastFileWriter CastFileWriter::open_append(const std::string& path, CastFileOptions options) {
@@ -887,13 +898,7 @@ void CastFileWriter::set_metadata(const std::string& key, const MetadataValue& v
   const QuietErrors quiet;
   const H5 h5(path_);
   if (!is_open()) h5.fail("the cast file is closed");
-  if (key.empty() || key == ".") h5.fail("metadata key '" + key + "' is not a valid attribute name");
-  const Handle group = open_group(h5, file_id_, "/metadata");
-  if (const double* number = std::get_if<double>(&value)) {
-    write_double_attribute(h5, group.get(), key, *number);
-  } else {
-    write_string_attribute(h5, group.get(), key, std::get<std::string>(value));
-  }
+  write_metadata(h5, file_id_, key, value);
 }
 
 void CastFileWriter::flush() {

@@ -9,22 +9,30 @@
 //                          one float64 dataset per array, at its path relative to the group
 //                          (elements/position, fibres/direction, orientation/tensor, ...),
 //                          each with a `units` attribute (UDUNITS spelling, "1" = dimensionless)
-//   /final/                the final state, the same layout as a snapshot
-//   /restart/{f64,i64,u64,text}/NAME   opaque engine state to continue bit-for-bit
-//   /staging/              empty except while a group is being written (see below)
+//   /final/                the final state, the same layout as a snapshot (empty, without
+//                          attributes, until the cast has written one)
+//   /restart/              attr entries (int64); {f64,i64,u64,text}/NAME: opaque engine state
+//                          to continue bit-for-bit (empty until the first restart)
 //
-// Crash safety (a kill -9 must leave every snapshot written before it readable):
-//  - every group (snapshot, final, restart) is first written completely under
-//    /staging/incoming, flushed, then moved to its place and flushed again, so a link
-//    under /snapshots never points to a half-written group, and a replaced /restart or /final
-//    is either the old or the new one;
-//  - the metadata cache never evicts (evictions disabled), so HDF5 writes metadata only during
-//    those flushes, never in the middle of writing a snapshot's data;
-//  - the file space strategy is NONE: freed space (an old restart) is never reused, so nothing
-//    that the last flushed state points to is ever overwritten. The price: each replaced
-//    restart or final state stays in the file as dead space (h5repack reclaims it).
-// The file stays in the classic format (superblock v2, not v3), which has no "file open for
-// writing" flag: a file whose writer was killed opens without h5clear.
+// Crash safety (a kill -9 must leave every snapshot written before it readable). HDF5 updates
+// its metadata in place and in several writes, so a crash in the middle of an update can
+// break the group being updated. The writer therefore never updates anything that existing
+// data depends on, except in one small step:
+//  - a new group (snapshot, final, restart) is first written as an anonymous group, linked
+//    from nowhere, and flushed; a crash then leaves only unreachable bytes;
+//  - then it is published, and flushed again: a snapshot is linked into /snapshots; a new
+//    final or restart replaces the links inside the permanent /final or /restart group. Only
+//    the header of that one group is rewritten: /snapshots keeps its links in its own header
+//    (compact storage), pre-sized for 4096 snapshots, so adding one is a single write of that
+//    block; the root group never changes after creation;
+//  - the metadata cache never evicts, so HDF5 writes metadata only during those flushes,
+//    never in the middle of writing a snapshot's data;
+//  - space is freed only while publishing (a replaced restart or final state), right before
+//    the flush that stops pointing to it, so freed space is reused only once no flushed state
+//    depends on it: nothing the last flushed state points to is ever overwritten.
+// The objects use the HDF5 1.8 format (checksummed metadata: a torn block is reported, never
+// read as garbage; superblock v2, not 1.10's v3, whose "open for writing" flag would need
+// h5clear after a crash): readable by HDF5 >= 1.8, h5py and h5dump.
 //
 // Not thread-safe (serial HDF5): use a writer or reader from one thread at a time. While a
 // writer has the file open, HDF5's file lock keeps other processes from opening it.
@@ -104,8 +112,7 @@ class CastFileWriter {
   CastFileWriter(const std::string& path, const std::string& scenario_yaml_text,
                  const Metadata& metadata, CastFileOptions options = {});
   // Reopens a cast file to continue it (after a restart or a crash): snapshot numbering
-  // continues after the last complete snapshot; a group left half-written in /staging by a
-  // crash is dropped.
+  // continues after the last snapshot (a snapshot is either complete or absent).
   static CastFileWriter open_append(const std::string& path, CastFileOptions options = {});
 
   CastFileWriter(CastFileWriter&& other) noexcept;

@@ -176,7 +176,7 @@ struct ContactSection {
   ContactModel model = ContactModel::kSfrscc;
   SixZoneSection ball_ball{};
   KelvinSection ball_wall{1.0e4, 0.7, KelvinForm::kRaw, 0.0, 0.0};
-  BinghamSection ball_clump{5.0e-5, 0.02, 2.0e3, 1.0, 0.0, 2.0e4};
+  BinghamSection ball_clump{5.0e-5, 0.02, 2.0e3, 1.0, 0.0, 1.0e4};
   BinghamSection clump_clump{2.0e-5, 0.01, 2.0e3, 0.0, 0.25 / 1000.0, 5.0e3};
   BinghamSection clump_wall{2.0e-5, 0.01, 2.0e3, 0.0, 0.25 / 1000.0, 1.0e4};
   BinghamHookeSection tangential_ball_ball{};

@@ -56,7 +56,8 @@ struct FibreViewOptions {
 class Renderer {
  public:
   // One OSMesa context and one font for every frame of this renderer. Works without a display.
-  // Throws std::runtime_error (no GL context, missing font file).
+  // Use a renderer from one thread at a time (each frame makes its context current on the
+  // calling thread). Throws std::runtime_error (no GL context, missing font file).
   explicit Renderer(int width_px = kDefaultImageSize_px, int height_px = kDefaultImageSize_px,
                     const std::filesystem::path& font_file = kDefaultFontFile);
   ~Renderer();

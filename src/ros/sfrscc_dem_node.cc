@@ -150,7 +150,6 @@ class Publisher {
         image_size_(image_size),
         publish_clock_(publish_clock),
         sim_stamps_(use_sim_stamps),
-        fibre_length_m_(cast.scenario().fibre.length_m),
         box_(box),
         render_mutex_(render_mutex) {
     if (cast.scenario().output.experimental) {
@@ -431,7 +430,6 @@ class Publisher {
   std::string title_, out_dir_;
   int image_size_;
   bool publish_clock_, sim_stamps_;
-  double fibre_length_m_;
   std::optional<Eigen::Vector3d> experimental_;
   Mailbox& box_;
   std::mutex& render_mutex_;
@@ -559,6 +557,13 @@ int main(int argc, char** argv) {
       result = apps::run_cast(cast, opt, &g_stop);
     } catch (...) {
       if (render_lock.owns_lock()) render_lock.unlock();
+      try {  // the cast has ended (with an error): still say "done"
+        auto last = copy_state(cast);
+        rates(*last);
+        last->final = true;
+        box.put(std::move(last));
+      } catch (...) {
+      }
       box.close();
       pub_thread.join();
       throw;
@@ -576,7 +581,8 @@ int main(int argc, char** argv) {
     for (const auto& im : result.images) ROS_INFO("sfrscc_dem_node: image %s", im.c_str());
     // Let latched subscribers get the final status before the node goes away.
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(linger);
-    while (std::chrono::steady_clock::now() < until && !(g_stop && result.interrupted && linger > 5))
+    // A Ctrl-C after a complete cast ends the wait early.
+    while (std::chrono::steady_clock::now() < until && !(g_stop && !result.interrupted))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     spinner.stop();
   } catch (const std::exception& e) {

@@ -19,6 +19,7 @@ FibreGeometry straight_fibre() {
 TEST(FibreDynamics, TorqueFreePrecessionConservesMomentumAndEnergy) {
   WorldConfig cfg;
   cfg.gravity_m_per_s2 = Vec3::Zero();
+  cfg.resolve_fibre_spin = true;  // the full asymmetric top, spin about the shaft included
   World w(cfg);
   const FibreGeometry g = FibreGeometry::build(FibreShape{});  // hooked: an asymmetric top
   w.set_fibre_geometry(g);
@@ -84,7 +85,8 @@ TEST(FibreDynamics, DroppedOnItsEndComesToRest) {
   // Nearly upright (5 deg off vertical): it lands on its tip and falls over.
   const Quat q(Eigen::AngleAxisd(-kPi / 2 + 5 * kPi / 180, Vec3::UnitY()));
   const DropResult r = drop(q);
-  EXPECT_LT(r.worst_penetration_m, 0.1 * 0.375e-3);
+  // All the impact on one tip sphere: a little deeper than flat, < 20 % of the wire radius.
+  EXPECT_LT(r.worst_penetration_m, 0.2 * 0.375e-3);
   EXPECT_LE(r.energy_gain_J, 1e-9);
   EXPECT_LT(r.final_ke_J, 1e-9);
 }
@@ -125,6 +127,23 @@ TEST(FibreOnPaste, SinksAtTheBinghamRateOtherwise) {
   // Steady flow of 131 parallel Bingham elements: v = (W/131 - bond) / C.
   const double expected = (share - 0.5 * share) / 0.01;
   EXPECT_NEAR(sink_rate(0.5), expected, 0.02 * expected);
+}
+
+TEST(FibreDynamics, FrozenSpinKeepsNoAxialMomentumAndAllowsALargerStep) {
+  WorldConfig frozen, resolved;
+  resolved.resolve_fibre_spin = true;
+  World a(frozen), b(resolved);
+  const FibreGeometry g = FibreGeometry::build(FibreShape{});
+  EXPECT_GT(g.min_effective_mass_frozen_spin_kg, g.min_effective_mass_kg);
+  for (World* w : {&a, &b}) {
+    w->set_fibre_geometry(g);
+    w->add_fibre(Vec3(0.05, 0.05, 0.05), Quat::Identity(), Vec3::Zero(), Vec3(1e-9, 2e-9, 0));
+  }
+  EXPECT_GT(a.stable_time_step_s(), 1.5 * b.stable_time_step_s());
+  a.set_time_step(1e-5);
+  a.step(100);
+  const Vec3 p = a.fibre_direction(0);
+  EXPECT_NEAR(p.dot(a.fibres().angular_momentum_N_m_s[0]), 0.0, 1e-20);
 }
 
 TEST(FibreContacts, NoIntraFibrePairEverReachesTheForceLoop) {

@@ -7,11 +7,11 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -90,8 +90,17 @@ TEST_F(CastFileTest, WriteThenReadIsBitExact) {
             load_scenario(std::string(SFRSCC_SCENARIO_DIR) + "/quick.yaml"));
   EXPECT_EQ(reader.metadata(), kMetadata);
   EXPECT_EQ(reader.program_version(), default_program_version());
-  EXPECT_TRUE(std::regex_match(reader.created_utc(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
-      << reader.created_utc();
+  // ISO 8601 UTC: YYYY-MM-DDTHH:MM:SSZ
+  const std::string created = reader.created_utc();
+  ASSERT_EQ(created.size(), 20u) << created;
+  for (std::size_t i = 0; i < created.size(); ++i) {
+    const char expected = std::string("0000-00-00T00:00:00Z")[i];
+    if (expected == '0') {
+      EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(created[i]))) << created;
+    } else {
+      EXPECT_EQ(created[i], expected) << created;
+    }
+  }
   EXPECT_THROW(reader.read_snapshot(3), CastFileError);
 }
 

@@ -4,9 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -153,7 +157,7 @@ TEST(Scenario, ShippedScenariosLoad) {
   EXPECT_EQ(quick.formwork.size_m[0], 0.060);
   ASSERT_TRUE(quick.fibre.count.has_value());
   EXPECT_EQ(*quick.fibre.count, 20);
-  EXPECT_LE(quick.time.max_time_s, 0.3);
+  EXPECT_LE(quick.time.max_time_s, 1.0);  // a small cast: well under a minute
   // The reference documents the defaults: apart from its name and the experimental values it
   // is the C1 scenario, and its contact section is the engine's.
   EXPECT_EQ(reference.contact, ContactSection{});
@@ -243,6 +247,33 @@ TEST(Scenario, RandomFileValuesRoundTripExactly) {
     const Scenario back = parse_scenario(to_yaml(s), "random.yaml");
     ASSERT_EQ(back, s) << text << "\n" << to_yaml(s);
   }
+}
+
+// reference.yaml documents every key: each key the resolved YAML can contain (both forms of
+// the Kelvin laws included) appears there, as a key or in a comment.
+TEST(Scenario, ReferenceDocumentsEveryKey) {
+  std::ifstream in(kScenarioDir + "/reference.yaml");
+  const std::string reference((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Scenario s = load_scenario(kScenarioDir + "/reference.yaml");
+  s.contact.ball_wall.form = KelvinForm::kContactTime;  // the alternative form's keys too
+  s.contact.ball_wall.contact_time_s = 0.001;
+  s.contact.ball_wall.restitution = 0.5;
+  s.inlet.schedule = {{1.0, 0.0}};
+  const std::string resolved = to_yaml(s);
+  // Keys: identifiers directly followed by ':' (block and flow mappings alike).
+  std::set<std::string> keys;
+  std::string word;
+  const std::string body = resolved.substr(resolved.find('\n') + 1);  // after the header comment
+  for (const char c : body) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
+      word += c;
+      continue;
+    }
+    if (c == ':' && !word.empty() && !std::isdigit(static_cast<unsigned char>(word[0]))) keys.insert(word);
+    word.clear();
+  }
+  EXPECT_GT(keys.size(), 80u);
+  for (const std::string& k : keys) EXPECT_NE(reference.find(k + ":"), std::string::npos) << k;
 }
 
 TEST(Scenario, ResolvedYamlIsShortAndExplicit) {

@@ -1,5 +1,5 @@
 // sfrscc_dem_node end to end: a private `rosmaster --core` on a free loopback port with its own
-// ROS_HOME, the node on the quick scenario, and subscribers checking what interfaces.md promises.
+// ROS_HOME, the node on a shortened quick scenario (quick_short.yaml; the full quick one for the SIGINT test), and subscribers checking what interfaces.md promises.
 // Every wait is bounded; everything started here is stopped here (by PID).
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -154,9 +154,9 @@ class NodeTest : public ::testing::Test {
   }
   void TearDown() override { stop(node_, SIGINT); }
 
-  pid_t start_node(const fs::path& out, double image_period) {
+  pid_t start_node(const fs::path& out, double image_period, const std::string& scenario = SFRSCC_QUICK_SCENARIO) {
     return spawn({SFRSCC_NODE_EXE, "__name:=sfrscc_dem_node",
-                  std::string("_scenario:=") + SFRSCC_SCENARIO_DIR + "/quick.yaml", "_output_dir:=" + out.string(),
+                  "_scenario:=" + scenario, "_output_dir:=" + out.string(),
                   "_publish_period:=0.01", "_image_period:=" + std::to_string(image_period), "_publish_clock:=true",
                   "_threads:=2", "_linger:=3.0"});
   }
@@ -224,7 +224,7 @@ TEST_F(NodeTest, PublishesTheCastAndEndsWithDone) {
   {
     ASSERT_TRUE(ros::service::call(ns + "pause", t));
     EXPECT_TRUE(t.response.success);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the block in flight end
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the block and the frame in flight end
     double before;
     {
       std::lock_guard<std::mutex> l(seen.m);
@@ -233,7 +233,9 @@ TEST_F(NodeTest, PublishesTheCastAndEndsWithDone) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     {
       std::lock_guard<std::mutex> l(seen.m);
-      if (!seen.done) EXPECT_EQ(seen.status_time, before) << "the cast advanced while paused";
+      if (!seen.done) {
+        EXPECT_EQ(seen.status_time, before) << "the cast advanced while paused";
+      }
     }
     ASSERT_TRUE(ros::service::call(ns + "snapshot", t));
     EXPECT_TRUE(t.response.success) << t.response.message;
@@ -290,7 +292,7 @@ TEST_F(NodeTest, SigintStopsTheCastAndPublishesDone) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   const fs::path out = tmp_ / "out_sigint";
-  node_ = start_node(out, 0);
+  node_ = start_node(out, 0, SFRSCC_QUICK_SCENARIO);  // 0.8 s of cast: long enough to interrupt
   ASSERT_GT(node_, 0);
   ASSERT_TRUE(wait_until([&] { return frames >= 3 || done; }, 60));
   EXPECT_FALSE(done) << "the quick cast ended before it could be interrupted";
