@@ -7,5 +7,4 @@ add_dependencies(ros_node_test sfrscc_dem_node ${${PROJECT_NAME}_EXPORTED_TARGET
 target_include_directories(ros_node_test SYSTEM PRIVATE ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
 target_compile_definitions(ros_node_test PRIVATE
   SFRSCC_NODE_EXE="$<TARGET_FILE:sfrscc_dem_node>"
-  SFRSCC_TEST_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/quick_short.yaml"
   SFRSCC_QUICK_SCENARIO="${PROJECT_SOURCE_DIR}/launch_free_scripts/scenarios/quick.yaml")
