@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <unordered_map>
 
 #include "core/fibre_geometry.h"
 #include "core/placement.h"
@@ -44,6 +45,9 @@ core::BinghamHookeParams bh_from(const io::BinghamHookeSection& t) { return {t.k
 
 core::WorldConfig world_config_from(const io::Scenario& s, double m_mean) {
   core::WorldConfig cfg;
+  // A cast has a falling stream: a 1 mm Verlet skin rebuilds the list about half as often as
+  // 0.5 mm at the cost of more candidate pairs.
+  cfg.skin_m = 1.0e-3;
   const auto& c = s.contact;
   if (c.model == io::ContactModel::kLinearHooke) {
     cfg.model = core::ContactModel::kLinearHooke;
@@ -177,66 +181,104 @@ double poured_volume_m3(const io::InletSection& in, double t) {
 }
 }  // namespace
 
-bool Cast::try_spawn_element(size_t idx) {
+namespace {
+
+// Bodies near the inlet, for the overlap tests of fresh concrete: elements in a short list,
+// fibre member spheres in a hash grid (a congested inlet is tried many times per millisecond).
+class SpawnZone {
+ public:
+  explicit SpawnZone(double cell_m) : cell_(cell_m) {}
+  void add_element(const Vec3& x, double core_m, double outer_m) { elements_.push_back({x, core_m, outer_m}); }
+  void add_member(const Vec3& x) { members_[key(cell_of(x))].push_back(x); }
+  // A sphere of radius r at x overlaps an element's outer surface (use_core: its core).
+  bool hits_element(const Vec3& x, double r, bool use_core) const {
+    for (const auto& e : elements_) {
+      const double reach = r + (use_core ? e.core_m : e.outer_m);
+      if ((e.x - x).squaredNorm() < reach * reach) return true;
+    }
+    return false;
+  }
+  // A member sphere centre lies closer than `reach` to x.
+  bool hits_member(const Vec3& x, double reach) const {
+    const int span = int(std::ceil(reach / cell_));
+    const Eigen::Vector3i c = cell_of(x);
+    for (int i = -span; i <= span; ++i)
+      for (int j = -span; j <= span; ++j)
+        for (int k = -span; k <= span; ++k) {
+          auto it = members_.find(key(c + Eigen::Vector3i(i, j, k)));
+          if (it == members_.end()) continue;
+          for (const auto& m : it->second)
+            if ((m - x).squaredNorm() < reach * reach) return true;
+        }
+    return false;
+  }
+
+ private:
+  struct Element {
+    Vec3 x;
+    double core_m, outer_m;
+  };
+  Eigen::Vector3i cell_of(const Vec3& x) const {
+    return Eigen::Vector3i(int(std::floor(x.x() / cell_)), int(std::floor(x.y() / cell_)), int(std::floor(x.z() / cell_)));
+  }
+  static int64_t key(const Eigen::Vector3i& c) {
+    return (int64_t(c.x()) * 73856093) ^ (int64_t(c.y()) * 19349663) ^ (int64_t(c.z()) * 83492791);
+  }
+  double cell_;
+  std::vector<Element> elements_;
+  std::unordered_map<int64_t, std::vector<Vec3>> members_;
+};
+
+}  // namespace
+
+struct Cast::Spawn {
+  SpawnZone zone;
+};
+
+bool Cast::try_spawn_element(size_t idx, Spawn& sp) {
   const auto& in = scenario_.inlet;
-  const double R = elements_.outer_radius_m[idx];
+  const double R = elements_.outer_radius_m[idx], rc = elements_.core_radius_m[idx];
   const double r_in = std::max(in.radius_m - R, 0.0);
-  const auto& E = world_->elements();
+  const double r_f = fibre_geometry_.sphere_radius_m;
   for (int attempt = 0; attempt < 20; ++attempt) {
-    // Uniform over the inlet disc, in a band one gravel diameter high above the inlet.
+    // Uniform over the inlet disc, in a band 20 mm high above the inlet.
     const double rr = r_in * std::sqrt(rng_.uniform()), phi = rng_.uniform(0, 2 * core::kPi);
     const Vec3 x(in.centre_m[0] + rr * std::cos(phi), in.centre_m[1] + rr * std::sin(phi), in.height_m + R + rng_.uniform(0, 0.02));
-    bool free = true;
-    for (size_t e = 0; e < E.size() && free; ++e)
-      if ((E.position_m[e] - x).squaredNorm() < std::pow(E.outer_radius_m[e] + R, 2)) free = false;
-    const auto& F = world_->fibres();
-    for (size_t s = 0; s < F.member_position_m.size() && free; ++s)
-      if ((F.member_position_m[s] - x).squaredNorm() < std::pow(elements_.core_radius_m[idx] + fibre_geometry_.sphere_radius_m, 2)) free = false;
-    if (!free) continue;
+    // Free of other elements' paste, and no fibre wire inside this element's core.
+    if (sp.zone.hits_element(x, R, false) || sp.zone.hits_member(x, rc + r_f)) continue;
     // Leaves the inlet at the mean exit speed of the stream (capped: a free jet, not a gun).
     const double v_exit = std::min(in.flow_rate_m3_per_s / (core::kPi * in.radius_m * in.radius_m), 1.0);
-    world_->add_element(x, elements_.core_radius_m[idx], elements_.outer_radius_m[idx], elements_.mass_kg[idx], Vec3(0, 0, -v_exit));
+    world_->add_element(x, rc, R, elements_.mass_kg[idx], Vec3(0, 0, -v_exit));
+    sp.zone.add_element(x, rc, R);
     return true;
   }
   return false;
 }
 
-bool Cast::try_spawn_fibre() {
+bool Cast::try_spawn_fibre(Spawn& sp) {
   const auto& in = scenario_.inlet;
-  const double half = std::max(in.radius_m, 0.5 * fibre_geometry_.bounding_radius_m * 2 + 1e-3);
+  const double half = std::max(in.radius_m, fibre_geometry_.bounding_radius_m + 1e-3);
   const Vec3 lo(in.centre_m[0] - half, in.centre_m[1] - half, in.height_m);
   const Vec3 hi(in.centre_m[0] + half, in.centre_m[1] + half, in.height_m + 2 * fibre_geometry_.bounding_radius_m + 0.02);
-  const auto& E = world_->elements();
-  const auto& F = world_->fibres();
   const double r_f = fibre_geometry_.sphere_radius_m;
+  std::vector<Vec3> trial(fibre_geometry_.member_m.size());
   for (int attempt = 0; attempt < 50; ++attempt) {
     const Quat q = rng_.rotation();
     const Vec3 c(rng_.uniform(lo.x(), hi.x()), rng_.uniform(lo.y(), hi.y()), rng_.uniform(lo.z(), hi.z()));
     const core::Mat3 R = q.toRotationMatrix();
     bool free = true;
-    for (const auto& m : fibre_geometry_.member_m) {
-      const Vec3 x = c + R * m;
+    for (size_t k = 0; k < trial.size() && free; ++k) {
+      const Vec3 x = c + R * fibre_geometry_.member_m[k];
+      trial[k] = x;
       for (int a = 0; a < 2 && free; ++a)
         if (x[a] - r_f < 0 || x[a] + r_f > scenario_.formwork.size_m[a]) free = false;
-      for (size_t e = 0; e < E.size() && free; ++e)
-        if (E.position_m[e].z() > in.height_m - 0.05 &&
-            (E.position_m[e] - x).squaredNorm() < std::pow(E.core_radius_m[e] + r_f, 2))
-          free = false;
-      if (!free) break;
-    }
-    for (size_t f = 0; f < F.size() && free; ++f) {
-      if ((F.position_m[f] - c).norm() > 2 * fibre_geometry_.bounding_radius_m) continue;
-      const size_t M = fibre_geometry_.member_m.size();
-      for (size_t k = 0; k < M && free; ++k)
-        for (const auto& m : fibre_geometry_.member_m)
-          if ((F.member_position_m[f * M + k] - (c + R * m)).squaredNorm() < 4 * r_f * r_f) {
-            free = false;
-            break;
-          }
+      // Not inside an element's core, not touching another wire.
+      if (free && (sp.zone.hits_element(x, r_f, true) || sp.zone.hits_member(x, 2 * r_f))) free = false;
     }
     if (!free) continue;
     const double v_exit = std::min(in.flow_rate_m3_per_s / (core::kPi * in.radius_m * in.radius_m), 1.0);
     world_->add_fibre(c, q, Vec3(0, 0, -v_exit));
+    for (const auto& x : trial) sp.zone.add_member(x);
     return true;
   }
   return false;
@@ -244,16 +286,31 @@ bool Cast::try_spawn_fibre() {
 
 void Cast::pour(double t) {
   const double target = std::min(poured_volume_m3(scenario_.inlet, t), pour_volume_m3_);
+  const bool more_elements = elements_poured_ < pour_order_.size() &&
+                             pour_volume_m3_ * double(elements_poured_ + 1) / double(pour_order_.size()) <= target + 1e-15;
+  const bool more_fibres = fibres_poured_ < fibre_total_;
+  if (!more_elements && !more_fibres) return;
+  // The bodies that can reach the spawn band: those above the inlet less one fibre length.
+  Spawn sp{SpawnZone(4.0 * fibre_geometry_.sphere_radius_m)};
+  const double z_min = scenario_.inlet.height_m - 2 * fibre_geometry_.bounding_radius_m - 0.03;
+  const auto& E = world_->elements();
+  for (size_t e = 0; e < E.size(); ++e)
+    if (E.position_m[e].z() > z_min) sp.zone.add_element(E.position_m[e], E.core_radius_m[e], E.outer_radius_m[e]);
+  const auto& F = world_->fibres();
+  const size_t M = fibre_geometry_.member_m.size();
+  for (size_t f = 0; f < F.size(); ++f)
+    if (F.position_m[f].z() > z_min)
+      for (size_t k = 0; k < M; ++k) sp.zone.add_member(F.member_position_m[f * M + k]);
   // Each element stands for its mass share of the poured volume; fibres follow in proportion.
   while (elements_poured_ < pour_order_.size()) {
     const double share = pour_volume_m3_ * double(elements_poured_ + 1) / double(pour_order_.size());
     if (share > target + 1e-15) break;
-    if (!try_spawn_element(pour_order_[elements_poured_])) break;  // inlet congested: next time
+    if (!try_spawn_element(pour_order_[elements_poured_], sp)) break;  // inlet congested: next time
     ++elements_poured_;
   }
   while (fibres_poured_ < fibre_total_ &&
          double(fibres_poured_ + 1) * double(pour_order_.size()) <= double(elements_poured_) * fibre_total_ + 1e-9) {
-    if (!try_spawn_fibre()) break;
+    if (!try_spawn_fibre(sp)) break;
     ++fibres_poured_;
   }
 }
@@ -304,6 +361,8 @@ CastProgress Cast::progress() const {
   p.kinetic_energy_J = world_->kinetic_energy_J();
   p.max_speed_m_per_s = world_->max_speed_m_per_s();
   p.contacts = world_->stats().contacts;
+  p.pairs = world_->stats().pairs;
+  p.rebuilds = world_->stats().rebuilds;
   p.elements = world_->elements().size();
   p.fibres = world_->fibres().size();
   return p;

@@ -29,6 +29,8 @@ struct CastProgress {
   double kinetic_energy_J = 0;
   double max_speed_m_per_s = 0;
   size_t contacts = 0;
+  size_t pairs = 0;          // Verlet list entries
+  size_t rebuilds = 0;       // Verlet list rebuilds so far
   size_t elements = 0, fibres = 0;  // bodies in the world so far
 };
 
@@ -71,9 +73,10 @@ class Cast {
   void restore(const io::RestartState& r);
 
  private:
+  struct Spawn;  // bodies near the inlet, collected once per pour check
   void pour(double time_s);
-  bool try_spawn_element(size_t idx);
-  bool try_spawn_fibre();
+  bool try_spawn_element(size_t idx, Spawn& spawn);
+  bool try_spawn_fibre(Spawn& spawn);
   void update_phase();
 
   io::Scenario scenario_;

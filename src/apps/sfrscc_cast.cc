@@ -77,9 +77,9 @@ int main(int argc, char** argv) {
       const double eta = rate > 0 ? (c.end_time_s() - p.time_s) / rate : -1;
       char line[256];
       std::snprintf(line, sizeof line,
-                    "%-8s t=%6.3f s poured %5.1f %%  KE %.2e J  %zu el %zu fib  %zu contacts  %.0f steps/s  ETA<=%.0f s",
+                    "%-8s t=%6.3f s poured %5.1f %%  KE %.2e J  %zu el %zu fib  %zu contacts/%zu pairs  %zu rebuilds  %.0f steps/s  ETA<=%.0f s",
                     apps::phase_name(p.phase), p.time_s, 100 * p.poured_fraction, p.kinetic_energy_J, p.elements, p.fibres,
-                    p.contacts, wall > 0 ? (p.step) / wall : 0.0, eta);
+                    p.contacts, p.pairs, p.rebuilds, wall > 0 ? (p.step) / wall : 0.0, eta);
       if (tty) std::printf("\r\033[K%s", line);
       else std::printf("%s\n", line);
       std::fflush(stdout);
