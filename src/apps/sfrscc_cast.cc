@@ -59,10 +59,12 @@ int main(int argc, char** argv) {
     if (threads < 0) threads = scenario.threads;
     if (threads > 0) omp_set_num_threads(threads);
     apps::Cast cast(scenario, yaml);
-    std::cout << "scenario " << scenario.name << ": " << cast.element_set().size() << " elements ("
-              << cast.element_set().count_per_fraction.size() << " core fractions, element density "
-              << cast.element_set().density_kg_per_m3 << " kg/m^3, scaled to the mix), " << cast.fibre_count_total()
-              << " fibres, dt " << cast.time_step_s() << " s, " << omp_get_max_threads() << " threads\n";
+    std::cout << "scenario " << scenario.name << ": " << cast.element_set().size() << " elements (";
+    for (size_t i = 0; i < scenario.gradation.fractions.size(); ++i)
+      std::cout << (i ? ", " : "") << scenario.gradation.fractions[i].name << " " << cast.element_set().count_per_fraction.at(i);
+    std::cout << "; element density " << cast.element_set().density_kg_per_m3 << " kg/m^3, scaled to the mix), "
+              << cast.fibre_count_total() << " fibres, dt " << cast.time_step_s() << " s, " << omp_get_max_threads()
+              << " threads\n";
     const bool tty = isatty(STDOUT_FILENO);
     const auto t_start = std::chrono::steady_clock::now();
     const double t_sim0 = 0;

@@ -81,6 +81,9 @@ void World::rebuild() {
           if ((X[ba] - XM[bb * M + k]).squaredNorm() < reach * reach)
             out.push_back(pair_key(ba, kFibreBit | uint32_t(bb * M + k)));
       } else {
+        // Members of one fibre never interact: Bullet's filter drops such proxy pairs when they
+        // are created; checked again here so that none can reach the force loop.
+        if (ba == bb) continue;
         const double reach = 2 * r_f + config_.sfrscc.clump_clump.paste_film_m + skin;
         const size_t a0 = size_t(ProxyTag::chunk(ta)) * C, a1 = std::min(M, a0 + C);
         const size_t b0 = size_t(ProxyTag::chunk(tb)) * C, b1 = std::min(M, b0 + C);
