@@ -240,12 +240,19 @@ bool World::needs_rebuild() const {
 #pragma omp parallel for reduction(max : max_disp) schedule(static) if (ne > kParallelMin)
   for (long e = 0; e < ne; ++e) max_disp = std::max(max_disp, (elements_.position_m[e] - element_ref_m_[e]).norm());
   const double reach = fibre_geometry_.bounding_radius_m;
+  // Member k sits at X + R m_k, so it has moved at most |dX| + theta r_max, and also at most
+  // |dX| + sum_axis |(R - R_ref) e_axis| max_k |m_k,axis| (triangle inequality column by column):
+  // a spin about the shaft moves the members by the hook offset times theta, not by L/2 theta
+  // (with resolved spin the old bound alone rebuilt the list almost every other step in B2).
+  Vec3 extent = Vec3::Zero();
+  for (const auto& m : fibre_geometry_.member_m) extent = extent.cwiseMax(m.cwiseAbs());
 #pragma omp parallel for reduction(max : max_disp) schedule(static) if (nf > kParallelMin)
   for (long f = 0; f < nf; ++f) {
-    // Any member moves at most |dX| + 2 sin(theta/2) r_max <= |dX| + theta r_max.
     const double w = std::min(1.0, std::abs((fibre_ref_q_[f].conjugate() * fibres_.orientation[f]).w()));
     const double angle = 2.0 * std::acos(w);
-    max_disp = std::max(max_disp, (fibres_.position_m[f] - fibre_ref_m_[f]).norm() + angle * reach);
+    const Mat3 dR = fibres_.orientation[f].toRotationMatrix() - fibre_ref_q_[f].toRotationMatrix();
+    const double by_columns = dR.col(0).norm() * extent.x() + dR.col(1).norm() * extent.y() + dR.col(2).norm() * extent.z();
+    max_disp = std::max(max_disp, (fibres_.position_m[f] - fibre_ref_m_[f]).norm() + std::min(angle * reach, by_columns));
   }
   return max_disp > half_skin;
 }

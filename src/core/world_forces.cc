@@ -35,6 +35,10 @@ void World::rebuild() {
   const double skin = config_.skin_m, half_skin = 0.5 * skin;
   const double r_f = fibre_geometry_.sphere_radius_m;
   const int C = config_.fibre_chunk_spheres;
+  // The paste films around the fibres belong to the SFRSCC laws only (the benchmark law has none).
+  const bool sfrscc = config_.model == ContactModel::kSfrscc;
+  const double film_ff = sfrscc ? config_.sfrscc.clump_clump.paste_film_m : 0.0;
+  const double film_fw = sfrscc ? config_.sfrscc.clump_wall.paste_film_m : 0.0;
   // 1. Proxies: one per element, one per chunk of C fibre spheres, AABBs grown by half the skin.
   for (size_t e = 0; e < ne; ++e) {
     const double r = element_interaction_radius(uint32_t(e)) + half_skin;
@@ -84,7 +88,7 @@ void World::rebuild() {
         // Members of one fibre never interact: Bullet's filter drops such proxy pairs when they
         // are created; checked again here so that none can reach the force loop.
         if (ba == bb) continue;
-        const double reach = 2 * r_f + config_.sfrscc.clump_clump.paste_film_m + skin;
+        const double reach = 2 * r_f + film_ff + skin;
         const size_t a0 = size_t(ProxyTag::chunk(ta)) * C, a1 = std::min(M, a0 + C);
         const size_t b0 = size_t(ProxyTag::chunk(tb)) * C, b1 = std::min(M, b0 + C);
         for (size_t ka = a0; ka < a1; ++ka)
@@ -108,7 +112,7 @@ void World::rebuild() {
       if (wall.normal.dot(X[e]) - wall.offset_m - elements_.outer_radius_m[e] < skin)
         keys.push_back(pair_key(uint32_t(e), kWallBit | w));
     for (size_t s = 0; s < nf * M; ++s)
-      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f - config_.sfrscc.clump_wall.paste_film_m < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f - film_fw < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
   }
   std::sort(keys.begin(), keys.end());
 

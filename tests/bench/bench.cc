@@ -101,6 +101,7 @@ struct Result {
   double mean_z_m = 0;         // mean height of the elements (the large spheres)
   size_t final_pair_contacts = 0, final_wall_contacts = 0;
   double load1 = 0;            // 1-minute load average when the case started
+  std::string wait_policy;     // OMP_WAIT_POLICY as set in the environment ("default" if unset)
 };
 
 [[noreturn]] void usage(const std::string& why) {
@@ -234,6 +235,9 @@ Case make_b2(const Options& o) {
   // sees m_eff = 1.08e-5 kg through the tiny axial inertia of the benchmark's clump, critical
   // step 2.75e-5 s. 1e-5 s is 0.36 of it (stable, and what every code runs): admit it with 0.4.
   cfg.dt_safety = 0.4;
+  // B2.md gives the clump its axial inertia (3.9065e-12 kg m^2) and LIGGGHTS integrates the
+  // spin: resolve it (the engine's default for casts freezes it).
+  cfg.resolve_fibre_spin = true;
 
   // The engine's straight fibre puts member k at -(L/2 - r) + k (L - 2r)/(n - 1) along body x,
   // i.e. (k - 65) s with s = (0.060 - 0.00075)/130: the benchmark's member positions.
@@ -393,6 +397,10 @@ Result run(Case& k, const Options& o) {
   r.spheres = r.elements + r.fibres * size_t(r.fibres ? w.fibre_geometry().members() : 0);
   r.dt_s = w.time_step_s();
   r.load1 = load_average_1min();
+  // On a shared 2-core machine the OpenMP wait policy decides the 2-thread figures (spinning
+  // threads steal the core a descheduled partner needs): record it with every result.
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  r.wait_policy = policy && *policy ? policy : "default";
   const size_t rebuilds0 = w.stats().rebuilds;
   double contact_sum = 0;
   long samples = 0;
@@ -438,15 +446,15 @@ Result run(Case& k, const Options& o) {
 void print_csv_header() {
   std::printf(
       "case,threads,steps,elements,fibres,spheres,dt_s,wall_s,cpu_s,steps_per_s,particle_steps_per_s,contact_steps_per_s,"
-      "mean_contacts,rebuilds,ke_J,ke_trans_J,mean_z_m,final_pair_contacts,final_wall_contacts,load1\n");
+      "mean_contacts,rebuilds,ke_J,ke_trans_J,mean_z_m,final_pair_contacts,final_wall_contacts,load1,wait_policy\n");
 }
 
 void print_csv(const Result& r) {
   const double sps = double(r.steps) / r.wall_s;
-  std::printf("%s,%d,%ld,%zu,%zu,%zu,%.6g,%.4f,%.4f,%.2f,%.6g,%.6g,%.1f,%zu,%.9e,%.9e,%.9f,%zu,%zu,%.2f\n", r.name.c_str(),
+  std::printf("%s,%d,%ld,%zu,%zu,%zu,%.6g,%.4f,%.4f,%.2f,%.6g,%.6g,%.1f,%zu,%.9e,%.9e,%.9f,%zu,%zu,%.2f,%s\n", r.name.c_str(),
               r.threads, r.steps, r.elements, r.fibres, r.spheres, r.dt_s, r.wall_s, r.cpu_s, sps, sps * double(r.spheres),
               sps * r.mean_contacts, r.mean_contacts, r.rebuilds, r.ke_J, r.ke_trans_J, r.mean_z_m,
-              r.final_pair_contacts, r.final_wall_contacts, r.load1);
+              r.final_pair_contacts, r.final_wall_contacts, r.load1, r.wait_policy.c_str());
 }
 
 void print_human(const Result& r) {
@@ -454,10 +462,10 @@ void print_human(const Result& r) {
   std::printf(
       "%-9s threads %d  steps %ld  spheres %zu  wall %.3f s (cpu %.3f s)  %.1f steps/s  %.4g particle-steps/s  %.4g contact-steps/s "
       "(mean contacts %.1f)  rebuilds %zu  KE %.6e J (translational %.6e J)  mean z %.6f m  final contacts %zu pair + "
-      "%zu wall  load %.2f\n",
+      "%zu wall  load %.2f  OMP_WAIT_POLICY %s\n",
       r.name.c_str(), r.threads, r.steps, r.spheres, r.wall_s, r.cpu_s, sps, sps * double(r.spheres),
-      sps * r.mean_contacts, r.mean_contacts, r.rebuilds, r.ke_J, r.ke_trans_J, r.mean_z_m, r.final_pair_contacts, r.final_wall_contacts,
-      r.load1);
+      sps * r.mean_contacts, r.mean_contacts, r.rebuilds, r.ke_J, r.ke_trans_J, r.mean_z_m, r.final_pair_contacts,
+      r.final_wall_contacts, r.load1, r.wait_policy.c_str());
 }
 
 }  // namespace
