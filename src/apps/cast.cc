@@ -235,6 +235,13 @@ struct Cast::Spawn {
   SpawnZone zone;
 };
 
+double Cast::inlet_exit_speed_m_per_s() const {
+  // Fresh concrete leaves the inlet at the stream's mean exit speed Q / (pi r^2), capped at
+  // 1 m/s: a free jet, not a gun.
+  const auto& in = scenario_.inlet;
+  return std::min(in.flow_rate_m3_per_s / (core::kPi * in.radius_m * in.radius_m), 1.0);
+}
+
 bool Cast::try_spawn_element(size_t idx, Spawn& sp) {
   const auto& in = scenario_.inlet;
   const double R = elements_.outer_radius_m[idx], rc = elements_.core_radius_m[idx];
@@ -246,8 +253,7 @@ bool Cast::try_spawn_element(size_t idx, Spawn& sp) {
     const Vec3 x(in.centre_m[0] + rr * std::cos(phi), in.centre_m[1] + rr * std::sin(phi), in.height_m + R + rng_.uniform(0, 0.02));
     // Free of other elements' paste, and no fibre wire inside this element's core.
     if (sp.zone.hits_element(x, R, false) || sp.zone.hits_member(x, rc + r_f)) continue;
-    // Leaves the inlet at the mean exit speed of the stream (capped: a free jet, not a gun).
-    const double v_exit = std::min(in.flow_rate_m3_per_s / (core::kPi * in.radius_m * in.radius_m), 1.0);
+    const double v_exit = inlet_exit_speed_m_per_s();
     world_->add_element(x, rc, R, elements_.mass_kg[idx], Vec3(0, 0, -v_exit));
     sp.zone.add_element(x, rc, R);
     return true;
@@ -276,7 +282,7 @@ bool Cast::try_spawn_fibre(Spawn& sp) {
       if (free && (sp.zone.hits_element(x, r_f, true) || sp.zone.hits_member(x, 2 * r_f))) free = false;
     }
     if (!free) continue;
-    const double v_exit = std::min(in.flow_rate_m3_per_s / (core::kPi * in.radius_m * in.radius_m), 1.0);
+    const double v_exit = inlet_exit_speed_m_per_s();
     world_->add_fibre(c, q, Vec3(0, 0, -v_exit));
     for (const auto& x : trial) sp.zone.add_member(x);
     return true;

@@ -77,6 +77,7 @@ class Cast {
   void pour(double time_s);
   bool try_spawn_element(size_t idx, Spawn& spawn);
   bool try_spawn_fibre(Spawn& spawn);
+  double inlet_exit_speed_m_per_s() const;
   void update_phase();
 
   io::Scenario scenario_;
