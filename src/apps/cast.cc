@@ -45,9 +45,10 @@ core::BinghamHookeParams bh_from(const io::BinghamHookeSection& t) { return {t.k
 
 core::WorldConfig world_config_from(const io::Scenario& s, double m_mean) {
   core::WorldConfig cfg;
-  // A cast has a falling stream: a 1 mm Verlet skin rebuilds the list about half as often as
-  // 0.5 mm at the cost of more candidate pairs.
-  cfg.skin_m = 1.0e-3;
+  // A cast has a falling stream (up to ~3 m/s) beside a slow bulk: per-body skins from each
+  // body's speed (WorldConfig::skin_m), 0.3 mm for the slow bulk up to 5 mm for the stream.
+  cfg.skin_m = 0.3e-3;
+  cfg.skin_max_m = 5.0e-3;
   const auto& c = s.contact;
   if (c.model == io::ContactModel::kLinearHooke) {
     cfg.model = core::ContactModel::kLinearHooke;

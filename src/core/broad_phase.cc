@@ -1,7 +1,6 @@
 #include "core/broad_phase.h"
 
-#include <btBulletCollisionCommon.h>
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
 
 #include <algorithm>
 
@@ -17,79 +16,80 @@ btVector3 to_bt(const Vec3& v, double pad) {
   return btVector3(btScalar(v.x() + pad), btScalar(v.y() + pad), btScalar(v.z() + pad));
 }
 
-// The client pointer of a proxy holds its handle (index into the tag table).
-size_t handle_of(const btBroadphaseProxy* p) { return reinterpret_cast<uintptr_t>(p->m_clientObject); }
-
-struct SameFibreFilter : btOverlapFilterCallback {
-  const std::vector<uint64_t>* tags = nullptr;
-  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
-    const uint64_t a = (*tags)[handle_of(p0)];
-    const uint64_t b = (*tags)[handle_of(p1)];
-    // Members of one fibre never interact.
-    return !(ProxyTag::is_fibre(a) && ProxyTag::is_fibre(b) && ProxyTag::body(a) == ProxyTag::body(b));
-  }
-};
-
 }  // namespace
 
+// Bullet's dynamic AABB tree (btDbvt, the tree inside btDbvtBroadphase) used directly: the
+// world moves every proxy at each Verlet rebuild and wants all overlaps at that instant, which
+// is a tree self-collision (btDbvt::collideTT(root, root)). btDbvtBroadphase would add each
+// overlap to its hashed pair cache and remove stale ones lazily; that cache was measured at
+// 7 % of a C1 cast (btHashedOverlappingPairCache::internalAddPair) for nothing we use.
 struct BroadPhase::Impl {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase tree;
-  SameFibreFilter filter;
-  std::vector<btBroadphaseProxy*> proxies;
+  btDbvt tree;
+  std::vector<btDbvtNode*> leaves;
   std::vector<uint64_t> tags;
   std::vector<std::pair<Vec3, Vec3>> boxes;
-  Impl() {
-    filter.tags = &tags;
-    tree.getOverlappingPairCache()->setOverlapFilterCallback(&filter);
-    // Defer the dynamic-vs-static collision to calculateOverlappingPairs: every rebuild moves
-    // all proxies at once, where this is measured 2.3x faster.
-    tree.m_deferedcollide = true;
+  bool dirty = true;
+
+  // Collects leaf pairs; members of one fibre never interact, so such chunk pairs are dropped.
+  struct Collector : btDbvt::ICollide {
+    const Impl* self = nullptr;
+    std::vector<std::pair<uint64_t, uint64_t>>* out = nullptr;
+    void Process(const btDbvtNode* na, const btDbvtNode* nb) override {
+      uint64_t a = self->tags[reinterpret_cast<uintptr_t>(na->data)];
+      uint64_t b = self->tags[reinterpret_cast<uintptr_t>(nb->data)];
+      if (ProxyTag::is_fibre(a) && ProxyTag::is_fibre(b) && ProxyTag::body(a) == ProxyTag::body(b)) return;
+      if (a > b) std::swap(a, b);
+      out->emplace_back(a, b);
+    }
+  };
+
+  btDbvtVolume volume(size_t h) const {
+    return btDbvtVolume::FromMM(to_bt(boxes[h].first, -kFloatPad_m), to_bt(boxes[h].second, kFloatPad_m));
+  }
+
+  // Every proxy moved since the last query (the usual case: the world moves all of them at a
+  // rebuild): a top-down build of the whole tree costs O(N log N) and gives a better tree than
+  // N incremental remove/insert updates.
+  void rebuild_tree() {
+    static int mode = getenv("BPMODE") ? atoi(getenv("BPMODE")) : 0;
+    if (mode == 2 && tree.m_root) {
+      for (size_t h = 0; h < boxes.size(); ++h) { btDbvtVolume v = volume(h); tree.update(leaves[h], v); }
+    } else {
+    tree.clear();
+    for (size_t h = 0; h < boxes.size(); ++h) leaves[h] = tree.insert(volume(h), reinterpret_cast<void*>(uintptr_t(h)));
+    if (mode == 0) tree.optimizeTopDown(4);
+    }
+    dirty = false;
   }
 };
 
-BroadPhase::BroadPhase() {
-  gDbvtMargin = btScalar(0);
-  impl_ = std::make_unique<Impl>();
-}
+BroadPhase::BroadPhase() : impl_(std::make_unique<Impl>()) {}
 
 BroadPhase::~BroadPhase() = default;
 
 int BroadPhase::add_proxy(uint64_t tag, const Vec3& mn, const Vec3& mx) {
-  const size_t handle = impl_->proxies.size();
   impl_->tags.push_back(tag);
   impl_->boxes.emplace_back(mn, mx);
-  auto* proxy = impl_->tree.createProxy(to_bt(mn, -kFloatPad_m), to_bt(mx, kFloatPad_m), 0,
-                                        reinterpret_cast<void*>(uintptr_t(handle)), 1, -1, &impl_->dispatcher);
-  impl_->proxies.push_back(proxy);
-  return static_cast<int>(impl_->proxies.size()) - 1;
+  impl_->leaves.push_back(nullptr);
+  impl_->dirty = true;
+  return static_cast<int>(impl_->boxes.size()) - 1;
 }
 
 void BroadPhase::set_aabb(int h, const Vec3& mn, const Vec3& mx) {
   impl_->boxes[h] = {mn, mx};
-  impl_->tree.setAabb(impl_->proxies[h], to_bt(mn, -kFloatPad_m), to_bt(mx, kFloatPad_m), &impl_->dispatcher);
+  impl_->dirty = true;
 }
 
-int BroadPhase::proxy_count() const { return static_cast<int>(impl_->proxies.size()); }
+int BroadPhase::proxy_count() const { return static_cast<int>(impl_->boxes.size()); }
 
 void BroadPhase::find_pairs(std::vector<std::pair<uint64_t, uint64_t>>& out) {
-  impl_->tree.calculateOverlappingPairs(&impl_->dispatcher);
-  btBroadphasePairArray& arr = impl_->tree.getOverlappingPairCache()->getOverlappingPairArray();
+  if (impl_->dirty) impl_->rebuild_tree();
   out.clear();
-  out.reserve(arr.size());
-  for (int i = 0; i < arr.size(); ++i) {
-    const btBroadphaseProxy* p0 = arr[i].m_pProxy0;
-    const btBroadphaseProxy* p1 = arr[i].m_pProxy1;
-    const auto& b0 = impl_->boxes[handle_of(p0)];
-    const auto& b1 = impl_->boxes[handle_of(p1)];
-    // Stale pairs are removed lazily by Bullet: keep only real overlaps of our boxes.
-    if ((b0.first.array() > b1.second.array()).any() || (b1.first.array() > b0.second.array()).any()) continue;
-    uint64_t a = impl_->tags[handle_of(p0)], b = impl_->tags[handle_of(p1)];
-    if (a > b) std::swap(a, b);
-    out.emplace_back(a, b);
-  }
-  std::sort(out.begin(), out.end());
+  Impl::Collector collector;
+  collector.self = impl_.get();
+  collector.out = &out;
+  // The order follows the tree's shape (its history); World sorts the sphere pairs it derives.
+  impl_->tree.collideTT(impl_->tree.m_root, impl_->tree.m_root, collector);
 }
 
 }  // namespace sfrscc::core

@@ -1,11 +1,11 @@
-// Broad phase: Bullet's dynamic AABB tree (btDbvtBroadphase) finds candidate pairs of proxies,
-// and nothing else of Bullet is used (narrow phase, forces and integration are ours).
+// Broad phase: Bullet's dynamic AABB tree (btDbvt) finds candidate pairs of proxies, and
+// nothing else of Bullet is used (narrow phase, forces and integration are ours).
 //
-// Traps handled here (measured, see README "Broad phase"):
-//  - gDbvtMargin is a process-wide margin in absolute length units (0.05 = 50 mm in SI): set to
-//    0; the caller puts its own Verlet skin into the AABBs.
-//  - the pair cache is conservative and drops stale pairs lazily: callers re-test overlap;
-//  - pair order depends on history: pairs are returned sorted;
+// Used as a tree self-collision at each Verlet rebuild, not through btDbvtBroadphase:
+//  - no hashed pair cache (it dominated the rebuild) and no global margin (btDbvtBroadphase's
+//    gDbvtMargin, 0.05 = 50 mm in SI, is not involved): the caller puts its own Verlet skin
+//    into the AABBs, and the pairs are exactly the overlapping boxes at the query;
+//  - traversal order depends on the tree's history: pairs come in no defined order;
 //  - not thread-safe: call from one thread.
 #pragma once
 
@@ -35,11 +35,11 @@ class BroadPhase {
   BroadPhase(const BroadPhase&) = delete;
   BroadPhase& operator=(const BroadPhase&) = delete;
 
-  // Returns a handle for set_aabb. Chunks of one fibre never pair (filtered on creation).
+  // Returns a handle for set_aabb. Chunks of one fibre never pair (filtered at the query).
   int add_proxy(uint64_t tag, const Vec3& min_m, const Vec3& max_m);
   void set_aabb(int handle, const Vec3& min_m, const Vec3& max_m);
   int proxy_count() const;
-  // All overlapping proxy pairs (tag_a < tag_b), sorted, re-tested for real AABB overlap.
+  // All overlapping proxy pairs (tag_a < tag_b), each once, in no defined order.
   void find_pairs(std::vector<std::pair<uint64_t, uint64_t>>& out);
 
  private:

@@ -26,6 +26,7 @@ std::vector<Wall> closed_box_walls(const Vec3& s) {
 World::World(const WorldConfig& config)
     : config_(config), broad_phase_(std::make_unique<BroadPhase>()), pairs_(std::make_unique<Pairs>()) {
   if (config_.skin_m <= 0) throw std::invalid_argument("skin_m must be > 0");
+  if (config_.skin_lookahead_steps < 1) throw std::invalid_argument("skin_lookahead_steps must be >= 1");
   if (config_.fibre_chunk_spheres < 1) throw std::invalid_argument("fibre_chunk_spheres must be >= 1");
 }
 
@@ -58,6 +59,7 @@ uint32_t World::add_element(const Vec3& x, double rc, double ro, double m, const
   const double r = element_interaction_radius(e) + 0.5 * config_.skin_m;
   element_proxy_.push_back(broad_phase_->add_proxy(ProxyTag::element(e), x.array() - r, x.array() + r));
   element_ref_m_.push_back(x);
+  element_skin_m_.push_back(config_.skin_m);
   invalidate();
   return e;
 }
@@ -99,6 +101,7 @@ uint32_t World::add_fibre(const Vec3& x, const Quat& q, const Vec3& v, const Vec
     broad_phase_->add_proxy(ProxyTag::fibre_chunk(f, uint32_t(chunk)), x, x);
   fibre_ref_m_.push_back(x);
   fibre_ref_q_.push_back(F.orientation[f]);
+  fibre_skin_m_.push_back(config_.skin_m);
   invalidate();
   return f;
 }
@@ -234,11 +237,12 @@ void World::update_fibre_angular_velocity() {
 
 bool World::needs_rebuild() const {
   if (rebuild_needed_) return true;
-  const double half_skin = 0.5 * config_.skin_m;
-  double max_disp = 0;
+  // Largest displacement beyond half the body's own skin (> 0: the list may miss a pair).
+  double excess = -1;
   const long ne = long(elements_.size()), nf = long(fibres_.size());
-#pragma omp parallel for reduction(max : max_disp) schedule(static) if (ne > kParallelMin)
-  for (long e = 0; e < ne; ++e) max_disp = std::max(max_disp, (elements_.position_m[e] - element_ref_m_[e]).norm());
+#pragma omp parallel for reduction(max : excess) schedule(static) if (ne > kParallelMin)
+  for (long e = 0; e < ne; ++e)
+    excess = std::max(excess, (elements_.position_m[e] - element_ref_m_[e]).norm() - 0.5 * element_skin_m_[e]);
   const double reach = fibre_geometry_.bounding_radius_m;
   // Member k sits at X + R m_k, so it has moved at most |dX| + theta r_max, and also at most
   // |dX| + sum_axis |(R - R_ref) e_axis| max_k |m_k,axis| (triangle inequality column by column):
@@ -246,15 +250,16 @@ bool World::needs_rebuild() const {
   // (with resolved spin the old bound alone rebuilt the list almost every other step in B2).
   Vec3 extent = Vec3::Zero();
   for (const auto& m : fibre_geometry_.member_m) extent = extent.cwiseMax(m.cwiseAbs());
-#pragma omp parallel for reduction(max : max_disp) schedule(static) if (nf > kParallelMin)
+#pragma omp parallel for reduction(max : excess) schedule(static) if (nf > kParallelMin)
   for (long f = 0; f < nf; ++f) {
     const double w = std::min(1.0, std::abs((fibre_ref_q_[f].conjugate() * fibres_.orientation[f]).w()));
     const double angle = 2.0 * std::acos(w);
     const Mat3 dR = fibres_.orientation[f].toRotationMatrix() - fibre_ref_q_[f].toRotationMatrix();
     const double by_columns = dR.col(0).norm() * extent.x() + dR.col(1).norm() * extent.y() + dR.col(2).norm() * extent.z();
-    max_disp = std::max(max_disp, (fibres_.position_m[f] - fibre_ref_m_[f]).norm() + std::min(angle * reach, by_columns));
+    const double disp = (fibres_.position_m[f] - fibre_ref_m_[f]).norm() + std::min(angle * reach, by_columns);
+    excess = std::max(excess, disp - 0.5 * fibre_skin_m_[f]);
   }
-  return max_disp > half_skin;
+  return excess > 0;
 }
 
 void World::kick(double h) {

@@ -35,7 +35,16 @@ struct WorldConfig {
   SfrsccContactParams sfrscc{};
   LinearHookeParams hooke{};
   Vec3 gravity_m_per_s2 = standard_gravity_m_per_s2();
-  double skin_m = 0.5e-3;       // Verlet skin: pairs closer than this are kept between rebuilds
+  // Verlet skin, per body (a pair is listed while its gap is below the mean of its two bodies'
+  // skins; the list is rebuilt when any body has moved more than half its own skin). Each body
+  // gets, at every rebuild, the skin that its current speed needs to stay valid for
+  // skin_lookahead_steps steps, 2 |v|_max dt N, clamped to [skin_m, skin_max_m]: the fast
+  // stream from the inlet no longer forces a rebuild every few steps, and slow bodies (most
+  // fibres, with 131 members each) keep a thin skin and a short pair list. skin_max_m <= skin_m
+  // gives the classic fixed skin skin_m for every body (the benchmark cases).
+  double skin_m = 0.5e-3;
+  double skin_max_m = 0.0;
+  int skin_lookahead_steps = 25;
   int fibre_chunk_spheres = 16;  // fibre spheres per broad-phase proxy
   double dt_safety = 0.3;        // stable limit = safety * (critical step of the stiffest contact)
   // Axial spin of the fibres: integrated (true; needed for torque-free precession tests) or
@@ -167,6 +176,7 @@ class World {
   std::unique_ptr<Pairs> pairs_;
   std::vector<Vec3> element_ref_m_, fibre_ref_m_;
   std::vector<Quat> fibre_ref_q_;
+  std::vector<double> element_skin_m_, fibre_skin_m_;  // per-body skin of the current list
   double dt_s_ = 0;
   double time_s_ = 0;
   int64_t step_count_ = 0;

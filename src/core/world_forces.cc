@@ -32,7 +32,14 @@ PairClass classify(uint32_t a, uint32_t b) {
 void World::rebuild() {
   const size_t ne = elements_.size(), nf = fibres_.size();
   const size_t M = fibre_geometry_.member_m.size();
-  const double skin = config_.skin_m, half_skin = 0.5 * skin;
+  // Per-body skins for this list (see WorldConfig::skin_m): the skin that keeps the list valid
+  // for skin_lookahead_steps at the body's present speed. A pair is listed when its gap is below
+  // (s_a + s_b)/2; neither body may then move more than half its skin before the next rebuild.
+  const double s_min = config_.skin_m, s_max = std::max(config_.skin_max_m, s_min);
+  const double lookahead_s = 2.0 * dt_s_ * config_.skin_lookahead_steps;
+  auto adapt = [&](double speed_m_per_s) { return std::clamp(speed_m_per_s * lookahead_s, s_min, s_max); };
+  auto& SE = element_skin_m_;
+  auto& SF = fibre_skin_m_;
   const double r_f = fibre_geometry_.sphere_radius_m;
   const int C = config_.fibre_chunk_spheres;
   // The paste films around the fibres belong to the SFRSCC laws only (the benchmark law has none).
@@ -41,12 +48,17 @@ void World::rebuild() {
   const double film_fw = sfrscc ? config_.sfrscc.clump_wall.paste_film_m : 0.0;
   // 1. Proxies: one per element, one per chunk of C fibre spheres, AABBs grown by half the skin.
   for (size_t e = 0; e < ne; ++e) {
-    const double r = element_interaction_radius(uint32_t(e)) + half_skin;
+    SE[e] = adapt(elements_.velocity_m_per_s[e].norm());
+    const double r = element_interaction_radius(uint32_t(e)) + 0.5 * SE[e];
     const Vec3& x = elements_.position_m[e];
     broad_phase_->set_aabb(element_proxy_[e], x.array() - r, x.array() + r);
     element_ref_m_[e] = x;
   }
   for (size_t f = 0; f < nf; ++f) {
+    // Fastest member: |V| + |omega| r_max.
+    SF[f] = adapt(fibres_.velocity_m_per_s[f].norm() +
+                  fibres_.angular_velocity_rad_per_s[f].norm() * fibre_geometry_.bounding_radius_m);
+    const double half_skin = 0.5 * SF[f];
     int handle = fibre_proxy_first_[f];
     for (size_t c0 = 0; c0 < M; c0 += C, ++handle) {
       Vec3 lo = fibres_.member_position_m[f * M + c0], hi = lo;
@@ -76,10 +88,10 @@ void World::rebuild() {
       const uint64_t ta = proxy_pairs[i].first, tb = proxy_pairs[i].second;
       const uint32_t ba = ProxyTag::body(ta), bb = ProxyTag::body(tb);
       if (!ProxyTag::is_fibre(ta) && !ProxyTag::is_fibre(tb)) {
-        const double reach = element_interaction_radius(ba) + element_interaction_radius(bb) + skin;
+        const double reach = element_interaction_radius(ba) + element_interaction_radius(bb) + 0.5 * (SE[ba] + SE[bb]);
         if ((X[ba] - X[bb]).squaredNorm() < reach * reach) out.push_back(pair_key(ba, bb));
       } else if (!ProxyTag::is_fibre(ta)) {
-        const double reach = elements_.outer_radius_m[ba] + r_f + skin;
+        const double reach = elements_.outer_radius_m[ba] + r_f + 0.5 * (SE[ba] + SF[bb]);
         const size_t k0 = size_t(ProxyTag::chunk(tb)) * C, k1 = std::min(M, k0 + C);
         for (size_t k = k0; k < k1; ++k)
           if ((X[ba] - XM[bb * M + k]).squaredNorm() < reach * reach)
@@ -88,7 +100,7 @@ void World::rebuild() {
         // Members of one fibre never interact: Bullet's filter drops such proxy pairs when they
         // are created; checked again here so that none can reach the force loop.
         if (ba == bb) continue;
-        const double reach = 2 * r_f + film_ff + skin;
+        const double reach = 2 * r_f + film_ff + 0.5 * (SF[ba] + SF[bb]);
         const size_t a0 = size_t(ProxyTag::chunk(ta)) * C, a1 = std::min(M, a0 + C);
         const size_t b0 = size_t(ProxyTag::chunk(tb)) * C, b1 = std::min(M, b0 + C);
         for (size_t ka = a0; ka < a1; ++ka)
@@ -109,10 +121,10 @@ void World::rebuild() {
   for (uint32_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
     for (size_t e = 0; e < ne; ++e)
-      if (wall.normal.dot(X[e]) - wall.offset_m - elements_.outer_radius_m[e] < skin)
+      if (wall.normal.dot(X[e]) - wall.offset_m - elements_.outer_radius_m[e] < SE[e])
         keys.push_back(pair_key(uint32_t(e), kWallBit | w));
     for (size_t s = 0; s < nf * M; ++s)
-      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f - film_fw < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f - film_fw < SF[s / M]) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
   }
   std::sort(keys.begin(), keys.end());
 
@@ -183,31 +195,55 @@ void World::evaluate_pairs() {
     const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
     const PairClass cls = P.cls[p];
     ContactHistory& h = P.hist[p];
+    // Positions first: most list entries are apart (the skin), and those need no velocities.
+    auto position = [&](uint32_t id) -> const Vec3& {
+      return is_member(id) ? F.member_position_m[id & ~kFibreBit] : E.position_m[id];
+    };
+    const Vec3& xa = position(a);
+    const bool wall = is_wall(b);
+    const double ra = is_member(a) ? r_f : E.outer_radius_m[a];
+    const double rb = wall ? 0.0 : (is_member(b) ? r_f : E.outer_radius_m[b]);
+    // Centre distance beyond which the pair's law gives no force and no state to keep.
+    double reach;
+    if (hooke) reach = ra + rb;
+    else switch (cls) {
+        case PairClass::kBallBall: reach = E.core_radius_m[a] + E.core_radius_m[b] + P.ball_ball_law[P.law[p]].s_rup_m; break;
+        case PairClass::kBallWall: reach = ra; break;
+        case PairClass::kBallClump: reach = ra + r_f; break;
+        case PairClass::kClumpClump: reach = 2 * r_f + sp.clump_clump.paste_film_m; break;
+        default: reach = r_f + sp.clump_wall.paste_film_m; break;
+      }
+    const Wall* W = wall ? &walls_[b & ~kWallBit] : nullptr;
+    const double wall_dist = wall ? W->normal.dot(xa) - W->offset_m : 0.0;
+    const Vec3 d = wall ? Vec3::Zero() : Vec3(xa - position(b));
+    if (wall ? wall_dist >= reach : d.squaredNorm() >= reach * reach) {
+      // Apart: forget shear, slider and bridge (S >= S_rup breaks it); no force is written,
+      // the gather skips inactive pairs.
+      h = ContactHistory{};
+      P.active[p] = 0;
+      continue;
+    }
     // Kinematics of the two spheres: position, centre velocity, angular velocity.
-    Vec3 xa, va, wa, xb = Vec3::Zero(), vb = Vec3::Zero(), wb = Vec3::Zero();
-    auto sphere = [&](uint32_t id, Vec3& x, Vec3& v, Vec3& w) {
+    Vec3 va, wa, xb = Vec3::Zero(), vb = Vec3::Zero(), wb = Vec3::Zero();
+    auto motion = [&](uint32_t id, const Vec3& x, Vec3& v, Vec3& w) {
       if (is_member(id)) {
-        const uint32_t s = id & ~kFibreBit, f = uint32_t(s / M);
-        x = F.member_position_m[s];
+        const uint32_t f = uint32_t((id & ~kFibreBit) / M);
         w = F.angular_velocity_rad_per_s[f];
         v = F.velocity_m_per_s[f] + w.cross(x - F.position_m[f]);
       } else {
-        x = E.position_m[id];
         v = E.velocity_m_per_s[id];
         w = E.angular_velocity_rad_per_s[id];
       }
     };
-    sphere(a, xa, va, wa);
+    motion(a, xa, va, wa);
     Vec3 n;
     double dist;
-    const bool wall = is_wall(b);
     if (wall) {
-      const Wall& W = walls_[b & ~kWallBit];
-      n = W.normal;
-      dist = n.dot(xa) - W.offset_m;
+      n = W->normal;
+      dist = wall_dist;
     } else {
-      sphere(b, xb, vb, wb);
-      const Vec3 d = xa - xb;
+      xb = position(b);
+      motion(b, xb, vb, wb);
       dist = d.norm();
       n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
     }
@@ -216,8 +252,6 @@ void World::evaluate_pairs() {
     bool touching = false;
     double mu = sp.mu_outer;
     const BinghamHookeParams* tang = nullptr;
-    const double ra = is_member(a) ? r_f : E.outer_radius_m[a];
-    const double rb = wall ? 0.0 : (is_member(b) ? r_f : E.outer_radius_m[b]);
 
     if (hooke) {
       // Benchmark law B1/B2 for every class: overlap of the spheres (or sphere and plane).
@@ -305,9 +339,6 @@ void World::evaluate_pairs() {
       const uint8_t bridge = h.bridge;
       h = ContactHistory{};
       h.bridge = bridge;
-      P.force_on_a_N[p].setZero();
-      P.torque_a_N_m[p].setZero();
-      P.torque_b_N_m[p].setZero();
       P.active[p] = 0;
       continue;
     }
@@ -339,6 +370,7 @@ void World::gather_forces() {
     Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
     for (uint32_t i = P.element_offset[e]; i < P.element_offset[e + 1]; ++i) {
       const uint32_t p = P.element_entry[i] >> 1;
+      if (!P.active[p]) continue;  // its force arrays are stale: not written while apart
       if (P.element_entry[i] & 1) {
         f -= P.force_on_a_N[p];
         t += P.torque_b_N_m[p];
@@ -358,8 +390,11 @@ void World::gather_forces() {
     for (size_t k = 0; k < M; ++k) {
       const size_t s = size_t(fi) * M + k;
       Vec3 fk = Vec3::Zero(), tk = Vec3::Zero();
+      bool any = false;
       for (uint32_t i = P.member_offset[s]; i < P.member_offset[s + 1]; ++i) {
         const uint32_t p = P.member_entry[i] >> 1;
+        if (!P.active[p]) continue;
+        any = true;
         if (P.member_entry[i] & 1) {
           fk -= P.force_on_a_N[p];
           tk += P.torque_b_N_m[p];
@@ -368,6 +403,7 @@ void World::gather_forces() {
           tk += P.torque_a_N_m[p];
         }
       }
+      if (!any) continue;
       f += fk;
       t += (F.member_position_m[s] - X).cross(fk) + tk;
     }

@@ -1,0 +1,125 @@
+// The pair list is a device for speed only: the broad phase finds exactly the overlapping
+// boxes, and the forces, hence the trajectories, do not depend on the Verlet skin (fixed or
+// per body from its speed), only the number of rebuilds and listed pairs do.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "core/broad_phase.h"
+#include "core/mix.h"
+#include "core/placement.h"
+#include "core/world.h"
+
+namespace sfrscc::core {
+namespace {
+
+TEST(BroadPhase, FindsExactlyTheOverlappingBoxesButNoneWithinOneFibre) {
+  Rng rng(11);
+  BroadPhase bp;
+  std::vector<uint64_t> tag;
+  std::vector<std::pair<Vec3, Vec3>> box;
+  auto add = [&](uint64_t t) {
+    const Vec3 lo(rng.uniform(0, 0.1), rng.uniform(0, 0.1), rng.uniform(0, 0.1));
+    const Vec3 hi = lo + Vec3(rng.uniform(1e-3, 0.02), rng.uniform(1e-3, 0.02), rng.uniform(1e-3, 0.02));
+    tag.push_back(t);
+    box.emplace_back(lo, hi);
+    return bp.add_proxy(t, lo, hi);
+  };
+  for (uint32_t e = 0; e < 300; ++e) add(ProxyTag::element(e));
+  for (uint32_t f = 0; f < 40; ++f)
+    for (uint32_t c = 0; c < 9; ++c) add(ProxyTag::fibre_chunk(f, c));
+  auto brute_force = [&] {
+    std::set<std::pair<uint64_t, uint64_t>> s;
+    for (size_t i = 0; i < tag.size(); ++i)
+      for (size_t j = i + 1; j < tag.size(); ++j) {
+        const bool apart = (box[i].first.array() > box[j].second.array()).any() ||
+                           (box[j].first.array() > box[i].second.array()).any();
+        const bool same_fibre = ProxyTag::is_fibre(tag[i]) && ProxyTag::is_fibre(tag[j]) &&
+                                ProxyTag::body(tag[i]) == ProxyTag::body(tag[j]);
+        if (!apart && !same_fibre) s.emplace(std::min(tag[i], tag[j]), std::max(tag[i], tag[j]));
+      }
+    return s;
+  };
+  for (int round = 0; round < 3; ++round) {
+    std::vector<std::pair<uint64_t, uint64_t>> found;
+    bp.find_pairs(found);
+    const std::set<std::pair<uint64_t, uint64_t>> got(found.begin(), found.end());
+    EXPECT_EQ(got.size(), found.size()) << "a pair was reported twice";
+    const auto expected = brute_force();
+    ASSERT_GT(expected.size(), 100u);  // the case must have overlaps to find
+    EXPECT_EQ(got, expected) << "round " << round;
+    // Move every box (as a Verlet rebuild does) and query again.
+    for (size_t h = 0; h < box.size(); ++h) {
+      const Vec3 d(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01));
+      box[h] = {box[h].first + d, box[h].second + d};
+      bp.set_aabb(int(h), box[h].first, box[h].second);
+    }
+  }
+}
+
+struct DropRun {
+  std::vector<Vec3> element_x, fibre_x;
+  std::vector<Quat> fibre_q;
+  StepStats stats;
+  size_t max_pairs = 0;
+};
+
+// Elements and hooked fibres dropped from a column into an open mould: a fast stream (up to
+// ~1.5 m/s at the floor) and bodies at rest on the floor, the case the per-body skin is for.
+DropRun drop(double skin_min_m, double skin_max_m) {
+  MixDesign mix;
+  ElementGradation g = ElementGradation::from_mix(mix, 2.5e-3);
+  g.fractions.erase(g.fractions.begin());  // sand-sized elements only
+  Rng rng(5);
+  const double mould_m = 0.05;
+  const double volume_m3 = mould_m * mould_m * mould_m;
+  ElementSet set = generate_elements(g, volume_m3, 0.3 * mix.non_fibre_kg_per_m3() * volume_m3, rng);
+  const auto x = place_spheres(set.outer_radius_m, Vec3(0, 0, 0.01), Vec3(mould_m, mould_m, 0.12), rng);
+  WorldConfig cfg;
+  cfg.skin_m = skin_min_m;
+  cfg.skin_max_m = skin_max_m;
+  World w(cfg);
+  w.set_walls(open_box_walls(Vec3::Constant(mould_m)));
+  const Vec3 v0(0, 0, -1.0);  // poured: the stream leaves the inlet at 1 m/s
+  for (size_t i = 0; i < set.size(); ++i) w.add_element(x[i], set.core_radius_m[i], set.outer_radius_m[i], set.mass_kg[i], v0);
+  FibreShape shape;
+  shape.length_m = 0.03;  // short hooked fibres, so that several fit the small mould
+  w.set_fibre_geometry(FibreGeometry::build(shape));
+  std::vector<double> core = set.core_radius_m;
+  for (const auto& pose : place_fibres(6, w.fibre_geometry(), Vec3(0, 0, 0.01), Vec3(mould_m, mould_m, 0.12), rng, x, core))
+    w.add_fibre(pose.position_m, pose.orientation, v0);
+  w.set_time_step(w.stable_time_step_s());
+  DropRun r;
+  for (int i = 0; i < 40; ++i) {
+    w.step(25);
+    r.max_pairs = std::max(r.max_pairs, w.stats().pairs);
+  }
+  r.element_x = w.elements().position_m;
+  r.fibre_x = w.fibres().position_m;
+  r.fibre_q = w.fibres().orientation;
+  r.stats = w.stats();
+  return r;
+}
+
+TEST(PairList, TrajectoriesDoNotDependOnTheSkin) {
+  const DropRun thin = drop(0.1e-3, 0.0);      // fixed 0.1 mm: rebuilds often
+  const DropRun thick = drop(2.0e-3, 0.0);     // fixed 2 mm: long lists
+  const DropRun adaptive = drop(0.1e-3, 5e-3);  // per body, from its speed
+  ASSERT_GT(thin.stats.contacts, 10u);     // bodies did meet
+  for (const DropRun* r : {&thick, &adaptive}) {
+    ASSERT_EQ(r->element_x.size(), thin.element_x.size());
+    for (size_t i = 0; i < thin.element_x.size(); ++i) ASSERT_EQ(r->element_x[i], thin.element_x[i]) << "element " << i;
+    for (size_t f = 0; f < thin.fibre_x.size(); ++f) {
+      ASSERT_EQ(r->fibre_x[f], thin.fibre_x[f]) << "fibre " << f;
+      ASSERT_EQ(r->fibre_q[f].coeffs(), thin.fibre_q[f].coeffs()) << "fibre " << f;
+    }
+  }
+  // What the skin is for: the adaptive skin rebuilds less often than the thin fixed one and
+  // lists fewer pairs than the thick one.
+  EXPECT_LT(adaptive.stats.rebuilds, thin.stats.rebuilds / 2);
+  EXPECT_LT(adaptive.max_pairs, thick.max_pairs);
+}
+
+}  // namespace
+}  // namespace sfrscc::core
