@@ -25,7 +25,6 @@ btVector3 to_bt(const Vec3& v, double pad) {
 // 7 % of a C1 cast (btHashedOverlappingPairCache::internalAddPair) for nothing we use.
 struct BroadPhase::Impl {
   btDbvt tree;
-  std::vector<btDbvtNode*> leaves;
   std::vector<uint64_t> tags;
   std::vector<std::pair<Vec3, Vec3>> boxes;
   bool dirty = true;
@@ -47,18 +46,13 @@ struct BroadPhase::Impl {
     return btDbvtVolume::FromMM(to_bt(boxes[h].first, -kFloatPad_m), to_bt(boxes[h].second, kFloatPad_m));
   }
 
-  // Every proxy moved since the last query (the usual case: the world moves all of them at a
-  // rebuild): a top-down build of the whole tree costs O(N log N) and gives a better tree than
-  // N incremental remove/insert updates.
+  // Every proxy moved since the last query (the world moves all of them at a rebuild): the
+  // tree is built again by insertion, O(N log N). Measured on a C1 cast restart (1 thread):
+  // 117 steps/s, against 101 with an optimizeTopDown pass after the inserts; updating each
+  // leaf in place (remove + reinsert) was no faster on the c1fibres bench case.
   void rebuild_tree() {
-    static int mode = getenv("BPMODE") ? atoi(getenv("BPMODE")) : 0;
-    if (mode == 2 && tree.m_root) {
-      for (size_t h = 0; h < boxes.size(); ++h) { btDbvtVolume v = volume(h); tree.update(leaves[h], v); }
-    } else {
     tree.clear();
-    for (size_t h = 0; h < boxes.size(); ++h) leaves[h] = tree.insert(volume(h), reinterpret_cast<void*>(uintptr_t(h)));
-    if (mode == 0) tree.optimizeTopDown(4);
-    }
+    for (size_t h = 0; h < boxes.size(); ++h) tree.insert(volume(h), reinterpret_cast<void*>(uintptr_t(h)));
     dirty = false;
   }
 };
@@ -70,7 +64,6 @@ BroadPhase::~BroadPhase() = default;
 int BroadPhase::add_proxy(uint64_t tag, const Vec3& mn, const Vec3& mx) {
   impl_->tags.push_back(tag);
   impl_->boxes.emplace_back(mn, mx);
-  impl_->leaves.push_back(nullptr);
   impl_->dirty = true;
   return static_cast<int>(impl_->boxes.size()) - 1;
 }

@@ -1,7 +1,7 @@
 // The contact laws of the reference paper (Table 3, Fig. 5) and the plain benchmark law.
 //
 // Which law serves which pair (Table 3 of the paper); the single dispatch point that applies
-// this table is ContactSolver::evaluate (core/contact_solver.cc):
+// this table is World::evaluate_pairs (core/world_forces.cc):
 //
 //   pair          normal                                   tangential
 //   ball–ball     Kelvin (k_n, C_n) + six-zone Fig. 5 law   Bingham-Hooke (k_s, C_s, bond_s)
@@ -15,6 +15,8 @@
 // and dS/dt its rate (positive when the pair separates).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "core/params.h"
@@ -108,5 +110,104 @@ Vec3 linear_hooke_tangential_N(double k_t, double mu, const Vec3& normal, const 
 KelvinParams kelvin_from_restitution(double effective_mass_kg, double contact_time_s, double restitution);
 // Restitution of a linear Kelvin contact that ends at zero overlap: e = exp(-pi z/sqrt(1-z^2)).
 double kelvin_restitution(double effective_mass_kg, const KelvinParams& p);
+
+// ---------------------------------------------------------------------------------------------
+// Inline definitions: these run once per contact and step (World::evaluate_pairs); out of line
+// they cost a call, and the rotation of the history could not be fused with the update (profile
+// in tests/bench/README.md).
+
+inline double SixZoneLaw::elastic_force_N(double s, bool bridged) const {
+  if (s < 0.0) return k_n_N_per_m * (rest_gap_m - s) - k_a_N_per_m * s;        // A
+  if (s < paste_sum_m) return k_n_N_per_m * (rest_gap_m - s);                  // B
+  if (!bridged || s >= s_rup_m) return 0.0;                                     // F (or no bridge)
+  if (s < s_c_m) return -f_b1_N;                                                // C: plateau
+  if (s < s_d_m) return -(f_b1_N + (f_b2_N - f_b1_N) * (s - s_c_m) / (s_d_m - s_c_m));  // D: decay
+  return -f_b2_N * (s_rup_m - s) / (s_rup_m - s_d_m);                           // E: tail
+}
+
+inline double SixZoneLaw::force_N(double s, double rate, uint8_t& bridge) const {
+  // Bridge memory: a broken bridge forms again only after paste contact (S <= paste_sum).
+  if (s <= paste_sum_m && f_b1_N > 0.0) bridge = 1;
+  if (s >= s_rup_m) bridge = 0;
+  const bool bridged = bridge != 0;
+  const bool dashpot_acts = s < paste_sum_m || (bridged && s < s_rup_m);
+  return elastic_force_N(s, bridged) - (dashpot_acts ? c_n_N_s_per_m * rate : 0.0);
+}
+
+inline double kelvin_wall_force_N(const KelvinParams& p, double k_a, double paste_gap_m, double core_gap_m, double rate) {
+  if (paste_gap_m >= 0.0) return 0.0;
+  double f = -p.k_n_N_per_m * paste_gap_m - p.c_n_N_s_per_m * rate;
+  if (core_gap_m < 0.0) f -= k_a * core_gap_m;
+  return f;
+}
+
+inline double bingham_normal_force_N(const BinghamParams& p, double overlap_m, double dt_s, double& plastic_m) {
+  const double k = p.k_num_N_per_m;
+  const double trial = k * (overlap_m - plastic_m);
+  const double tension_limit = p.tension_fraction * p.bond_n_N;
+  double f = trial;
+  // Implicit (backward Euler) flow of the slider || dashpot unit: unconditionally stable.
+  const double flexibility = 1.0 / (k + p.c_n_N_s_per_m / dt_s);
+  if (trial > p.bond_n_N) {
+    const double du = (trial - p.bond_n_N) * flexibility;
+    plastic_m += du;
+    f = trial - k * du;
+  } else if (trial < -tension_limit) {
+    if (p.tension_fraction <= 0.0) {
+      // No adhesion: the paste lets go, the slider follows the surface.
+      plastic_m = overlap_m;
+      f = 0.0;
+    } else {
+      const double du = (trial + tension_limit) * flexibility;
+      plastic_m += du;
+      f = trial - k * du;
+    }
+  }
+  return f;
+}
+
+inline Vec3 rotate_into_plane(const Vec3& f, const Vec3& n) {
+  const double mag2 = f.squaredNorm();
+  if (mag2 == 0.0) return f;
+  Vec3 t = f - n * n.dot(f);
+  const double t2 = t.squaredNorm();
+  if (t2 == 0.0) return Vec3::Zero();
+  return t * std::sqrt(mag2 / t2);
+}
+
+inline Vec3 bingham_hooke_force_N(const BinghamHookeParams& p, const Vec3& n, const Vec3& v_t, double dt_s, double f_n,
+                           double mu, Vec3& shear) {
+  Vec3 f = rotate_into_plane(shear, n) - p.k_s_N_per_m * dt_s * v_t;
+  const double mag = f.norm();
+  if (mag > p.bond_s_N) {
+    // Return mapping of (slider || dashpot) in series with the spring:
+    // |F| = (|F*| + lambda bond_s) / (1 + lambda), lambda = k_s dt / C_s (C_s = 0: pure slider).
+    const double target = p.c_s_N_s_per_m > 0.0
+                              ? (mag + p.k_s_N_per_m * dt_s / p.c_s_N_s_per_m * p.bond_s_N) /
+                                    (1.0 + p.k_s_N_per_m * dt_s / p.c_s_N_s_per_m)
+                              : p.bond_s_N;
+    f *= target / mag;
+  }
+  const double cap = mu * std::abs(f_n);
+  const double mag2 = f.norm();
+  if (mag2 > cap) f *= (mag2 > 0.0 ? cap / mag2 : 0.0);
+  shear = f;
+  return f;
+}
+
+inline double linear_hooke_normal_N(double k_n, double c_n, double overlap_m, double rate) {
+  if (overlap_m <= 0.0) return 0.0;
+  return std::max(k_n * overlap_m - c_n * rate, 0.0);
+}
+
+inline Vec3 linear_hooke_tangential_N(double k_t, double mu, const Vec3& n, const Vec3& v_t, double dt_s, double f_n,
+                               Vec3& shear) {
+  Vec3 f = rotate_into_plane(shear, n) - k_t * dt_s * v_t;
+  const double cap = mu * f_n;
+  const double mag = f.norm();
+  if (mag > cap) f *= (mag > 0.0 ? cap / mag : 0.0);
+  shear = f;
+  return f;
+}
 
 }  // namespace sfrscc::core
