@@ -141,29 +141,44 @@ inline double kelvin_wall_force_N(const KelvinParams& p, double k_a, double past
   return f;
 }
 
-inline double bingham_normal_force_N(const BinghamParams& p, double overlap_m, double dt_s, double& plastic_m) {
-  const double k = p.k_num_N_per_m;
-  const double trial = k * (overlap_m - plastic_m);
-  const double tension_limit = p.tension_fraction * p.bond_n_N;
+// The constants of the Bingham normal element for one time step: the divisions of the return
+// mapping done once per step and class instead of once per contact.
+struct BinghamStep {
+  double k_N_per_m = 0, bond_N = 0, tension_limit_N = 0;
+  double flexibility_m_per_N = 0;  // 1/(k + C/dt): backward-Euler flow of slider || dashpot
+  bool adhesive = false;           // tension_fraction > 0
+  BinghamStep(const BinghamParams& p, double dt_s)
+      : k_N_per_m(p.k_num_N_per_m),
+        bond_N(p.bond_n_N),
+        tension_limit_N(p.tension_fraction * p.bond_n_N),
+        flexibility_m_per_N(1.0 / (p.k_num_N_per_m + p.c_n_N_s_per_m / dt_s)),
+        adhesive(p.tension_fraction > 0.0) {}
+};
+
+inline double bingham_normal_force_N(const BinghamStep& s, double overlap_m, double& plastic_m) {
+  const double trial = s.k_N_per_m * (overlap_m - plastic_m);
   double f = trial;
   // Implicit (backward Euler) flow of the slider || dashpot unit: unconditionally stable.
-  const double flexibility = 1.0 / (k + p.c_n_N_s_per_m / dt_s);
-  if (trial > p.bond_n_N) {
-    const double du = (trial - p.bond_n_N) * flexibility;
+  if (trial > s.bond_N) {
+    const double du = (trial - s.bond_N) * s.flexibility_m_per_N;
     plastic_m += du;
-    f = trial - k * du;
-  } else if (trial < -tension_limit) {
-    if (p.tension_fraction <= 0.0) {
+    f = trial - s.k_N_per_m * du;
+  } else if (trial < -s.tension_limit_N) {
+    if (!s.adhesive) {
       // No adhesion: the paste lets go, the slider follows the surface.
       plastic_m = overlap_m;
       f = 0.0;
     } else {
-      const double du = (trial + tension_limit) * flexibility;
+      const double du = (trial + s.tension_limit_N) * s.flexibility_m_per_N;
       plastic_m += du;
-      f = trial - k * du;
+      f = trial - s.k_N_per_m * du;
     }
   }
   return f;
+}
+
+inline double bingham_normal_force_N(const BinghamParams& p, double overlap_m, double dt_s, double& plastic_m) {
+  return bingham_normal_force_N(BinghamStep(p, dt_s), overlap_m, plastic_m);
 }
 
 inline Vec3 rotate_into_plane(const Vec3& f, const Vec3& n) {
@@ -175,24 +190,40 @@ inline Vec3 rotate_into_plane(const Vec3& f, const Vec3& n) {
   return t * std::sqrt(mag2 / t2);
 }
 
-inline Vec3 bingham_hooke_force_N(const BinghamHookeParams& p, const Vec3& n, const Vec3& v_t, double dt_s, double f_n,
-                           double mu, Vec3& shear) {
-  Vec3 f = rotate_into_plane(shear, n) - p.k_s_N_per_m * dt_s * v_t;
-  const double mag = f.norm();
-  if (mag > p.bond_s_N) {
-    // Return mapping of (slider || dashpot) in series with the spring:
-    // |F| = (|F*| + lambda bond_s) / (1 + lambda), lambda = k_s dt / C_s (C_s = 0: pure slider).
-    const double target = p.c_s_N_s_per_m > 0.0
-                              ? (mag + p.k_s_N_per_m * dt_s / p.c_s_N_s_per_m * p.bond_s_N) /
-                                    (1.0 + p.k_s_N_per_m * dt_s / p.c_s_N_s_per_m)
-                              : p.bond_s_N;
-    f *= target / mag;
+// The constants of the Bingham-Hooke element for one time step. On yield the return mapping of
+// (slider || dashpot) in series with the spring gives |F| = (|F*| + lambda bond_s)/(1 + lambda),
+// lambda = k_s dt / C_s, i.e. |F| = keep |F*| + add with keep = 1/(1 + lambda),
+// add = lambda bond_s/(1 + lambda); C_s = 0 (pure slider): keep = 0, add = bond_s.
+struct BinghamHookeStep {
+  double k_dt_N_s_per_m = 0;  // k_s dt: spring increment per unit tangential velocity
+  double bond_N = 0, keep = 0, add_N = 0;
+  BinghamHookeStep(const BinghamHookeParams& p, double dt_s)
+      : k_dt_N_s_per_m(p.k_s_N_per_m * dt_s), bond_N(p.bond_s_N) {
+    const double lambda = p.c_s_N_s_per_m > 0.0 ? p.k_s_N_per_m * dt_s / p.c_s_N_s_per_m : -1.0;
+    keep = lambda >= 0.0 ? 1.0 / (1.0 + lambda) : 0.0;
+    add_N = lambda >= 0.0 ? lambda * p.bond_s_N / (1.0 + lambda) : p.bond_s_N;
   }
+};
+
+// One square root on the common path: the yield and the Coulomb tests compare squares, and the
+// two limits are applied as one rescaling, |F| = min(yielded |F*|, mu |F_n|).
+inline Vec3 bingham_hooke_force_N(const BinghamHookeStep& s, const Vec3& n, const Vec3& v_t, double f_n, double mu,
+                                  Vec3& shear) {
+  Vec3 f = rotate_into_plane(shear, n) - s.k_dt_N_s_per_m * v_t;
+  const double mag2 = f.squaredNorm();
   const double cap = mu * std::abs(f_n);
-  const double mag2 = f.norm();
-  if (mag2 > cap) f *= (mag2 > 0.0 ? cap / mag2 : 0.0);
+  if (mag2 > s.bond_N * s.bond_N || mag2 > cap * cap) {
+    const double mag = std::sqrt(mag2);
+    const double yielded = mag > s.bond_N ? s.keep * mag + s.add_N : mag;
+    f *= std::min(yielded, cap) / mag;
+  }
   shear = f;
   return f;
+}
+
+inline Vec3 bingham_hooke_force_N(const BinghamHookeParams& p, const Vec3& n, const Vec3& v_t, double dt_s, double f_n,
+                                  double mu, Vec3& shear) {
+  return bingham_hooke_force_N(BinghamHookeStep(p, dt_s), n, v_t, f_n, mu, shear);
 }
 
 inline double linear_hooke_normal_N(double k_n, double c_n, double overlap_m, double rate) {

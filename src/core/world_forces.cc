@@ -189,6 +189,11 @@ void World::evaluate_pairs() {
   const auto& sp = config_.sfrscc;
   const auto& hk = config_.hooke;
   const bool hooke = config_.model == ContactModel::kLinearHooke;
+  // Per-step constants of the laws, indexed by PairClass (divisions once per step, not per pair).
+  const BinghamStep normal_bc(sp.ball_clump, dt), normal_cc(sp.clump_clump, dt), normal_cw(sp.clump_wall, dt);
+  const BinghamHookeStep tangential[kPairClassCount] = {
+      {sp.tangential_ball_ball, dt}, {sp.tangential_ball_clump, dt}, {sp.tangential_clump_clump, dt},
+      {sp.tangential_ball_wall, dt}, {sp.tangential_clump_wall, dt}};
   size_t active_count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : active_count) if (np > kParallelMin)
   for (long p = 0; p < np; ++p) {
@@ -251,7 +256,6 @@ void World::evaluate_pairs() {
     double f_n = 0, la = 0, lb = 0;      // normal force (repulsive > 0), lever arms
     bool touching = false;
     double mu = sp.mu_outer;
-    const BinghamHookeParams* tang = nullptr;
 
     if (hooke) {
       // Benchmark law B1/B2 for every class: overlap of the spheres (or sphere and plane).
@@ -271,7 +275,6 @@ void World::evaluate_pairs() {
           touching = core_gap < law.paste_sum_m || (h.bridge && core_gap < law.s_rup_m);
           f_n = law.force_N(core_gap, rate, h.bridge);
           mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
-          tang = &sp.tangential_ball_ball;
           la = dist * ra / (ra + rb);
           lb = dist - la;
           break;
@@ -281,7 +284,6 @@ void World::evaluate_pairs() {
           touching = paste_gap < 0;
           f_n = kelvin_wall_force_N(sp.ball_wall, sp.ball_ball.k_aggregate_N_per_m, paste_gap, core_gap, rate);
           mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
-          tang = &sp.tangential_ball_wall;
           la = dist;
           break;
         }
@@ -292,11 +294,10 @@ void World::evaluate_pairs() {
           touching = overlap > 0;
           if (touching) {
             start_bingham_contact(h, overlap, rate, dt);
-            f_n = bingham_normal_force_N(sp.ball_clump, overlap, dt, h.normal_plastic_m);
+            f_n = bingham_normal_force_N(normal_bc, overlap, h.normal_plastic_m);
             if (core_overlap > 0) f_n += sp.ball_clump.k_hard_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
           }
           mu = core_overlap > 0 ? sp.mu_inner : sp.mu_outer;
-          tang = &sp.tangential_ball_clump;
           la = dist - r_f;
           lb = r_f;
           break;
@@ -308,11 +309,10 @@ void World::evaluate_pairs() {
           touching = overlap > 0;
           if (touching) {
             start_bingham_contact(h, overlap, rate, dt);
-            f_n = bingham_normal_force_N(sp.clump_clump, overlap, dt, h.normal_plastic_m);
+            f_n = bingham_normal_force_N(normal_cc, overlap, h.normal_plastic_m);
           }
           if (steel_overlap > 0) f_n += sp.clump_clump.k_hard_N_per_m * steel_overlap - sp.clump_clump.c_n_N_s_per_m * rate;
           mu = sp.mu_inner;
-          tang = &sp.tangential_clump_clump;
           la = lb = 0.5 * dist;
           break;
         }
@@ -323,11 +323,10 @@ void World::evaluate_pairs() {
           touching = overlap > 0;
           if (touching) {
             start_bingham_contact(h, overlap, rate, dt);
-            f_n = bingham_normal_force_N(sp.clump_wall, overlap, dt, h.normal_plastic_m);
+            f_n = bingham_normal_force_N(normal_cw, overlap, h.normal_plastic_m);
           }
           if (steel_overlap > 0) f_n += sp.clump_wall.k_hard_N_per_m * steel_overlap - sp.clump_wall.c_n_N_s_per_m * rate;
           mu = sp.mu_inner;
-          tang = &sp.tangential_clump_wall;
           la = dist;
           break;
         }
@@ -346,7 +345,7 @@ void World::evaluate_pairs() {
     const Vec3 v_rel = (va + wa.cross(-la * n)) - (vb + wb.cross(lb * n));
     const Vec3 v_t = v_rel - n * n.dot(v_rel);
     const Vec3 f_t = hooke ? linear_hooke_tangential_N(hk.k_t_N_per_m, hk.mu, n, v_t, dt, f_n, h.shear_force_N)
-                           : bingham_hooke_force_N(*tang, n, v_t, dt, f_n, mu, h.shear_force_N);
+                           : bingham_hooke_force_N(tangential[int(cls)], n, v_t, f_n, mu, h.shear_force_N);
     P.force_on_a_N[p] = f_n * n + f_t;
     P.torque_a_N_m[p] = (-la * n).cross(f_t);
     P.torque_b_N_m[p] = (lb * n).cross(-f_t);
