@@ -100,7 +100,8 @@ Vec3 bingham_hooke_force_N(const BinghamHookeParams& p, const Vec3& normal, cons
 Vec3 rotate_into_plane(const Vec3& f, const Vec3& normal);
 
 // Benchmark law (B1/B2): F_n = max(k_n delta - c_n dS/dt, 0); tangential spring k_t with
-// history, no tangential dashpot, |F_t| <= mu F_n.
+// history (projected onto the contact plane each step, as LIGGGHTS does), no tangential
+// dashpot, |F_t| <= mu F_n.
 double linear_hooke_normal_N(double k_n, double c_n, double overlap_m, double gap_rate_m_per_s);
 Vec3 linear_hooke_tangential_N(double k_t, double mu, const Vec3& normal, const Vec3& v_t_m_per_s,
                                double dt_s, double normal_force_N, Vec3& shear_force_N);
@@ -232,11 +233,15 @@ inline double linear_hooke_normal_N(double k_n, double c_n, double overlap_m, do
 }
 
 inline Vec3 linear_hooke_tangential_N(double k_t, double mu, const Vec3& n, const Vec3& v_t, double dt_s, double f_n,
-                               Vec3& shear) {
-  Vec3 f = rotate_into_plane(shear, n) - k_t * dt_s * v_t;
+                                      Vec3& shear) {
+  // The stored spring is projected onto the new contact plane without restoring its length, the
+  // convention of LAMMPS/LIGGGHTS' history models (benchmark comparisons compare like with like:
+  // keeping the length moved B1a's final packing height by 0.8 % from LIGGGHTS', projecting by
+  // 0.18 %, tests/bench/README.md).
+  Vec3 f = (shear - n * n.dot(shear)) - k_t * dt_s * v_t;
   const double cap = mu * f_n;
-  const double mag = f.norm();
-  if (mag > cap) f *= (mag > 0.0 ? cap / mag : 0.0);
+  const double mag2 = f.squaredNorm();
+  if (mag2 > cap * cap) f *= cap / std::sqrt(mag2);  // mag2 > cap^2 >= 0: no division by zero
   shear = f;
   return f;
 }
