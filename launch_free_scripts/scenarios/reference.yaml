@@ -171,3 +171,17 @@ output:
   # black ellipses of Fig. 7 (C1-A, inductive method, Table 4). C2 and C3 are held out: null.
   experimental: {eta_x: 0.5098, eta_y: 0.5082, eta_z: 0.4611}
   xdmf: true                        # true | false: XDMF sidecar next to the HDF5 file (ParaView)
+
+# Optional: the slump-flow test (EN 12350-8), read by sfrscc_slump only (sfrscc_cast and the
+# node ignore it; leave it out of cast scenarios). The Abrams cone stands on the base plate
+# (floor z = 0, origin under the cone axis), is filled with the mix's elements for its volume
+# Ω = π h (D² + D d + d²)/12, lifted vertically by its height in lift_time_s and taken away;
+# SF, T500 and τ0 through Roussel & Coussot are reported (README "Slump flow"). With it,
+# time.max_time_s is the whole test (fill + lift + spread) and time.settle_* the stop criterion.
+slump_flow:
+  cone_base_diameter_mm: 200        # number in (0, 10000] mm, > cone_top_diameter_mm (EN 12350-8: 200)
+  cone_top_diameter_mm: 100         # number in (0, 10000] mm (EN 12350-8: 100)
+  cone_height_mm: 300               # number in (0, 10000] mm (EN 12350-8: 300)
+  lift_time_s: 2                    # number in (0, 60] s: the cone rises by its height in this time (EN: 1–3 s)
+  fill_settle_s: 1.5                # number in [0, 100] s: longest settling of the filled cone before the lift
+  measure_diameter_mm: 500          # number in (0, 100000] mm: T500 is the time to reach this spread diameter

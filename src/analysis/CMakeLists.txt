@@ -7,7 +7,8 @@ add_library(sfrscc_analysis
   regions.cc
   inductive.cc
   ellipse.cc
-  report.cc)
+  report.cc
+  slump.cc)
 # Consumers include "analysis/<header>.h".
 target_include_directories(sfrscc_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(sfrscc_analysis PUBLIC Eigen3::Eigen)

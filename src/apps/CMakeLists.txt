@@ -1,10 +1,14 @@
 # The cast driver (no ROS) and the command-line programs.
-add_library(sfrscc_cast_lib cast.cc)
+add_library(sfrscc_cast_lib cast.cc slump.cc)
 target_include_directories(sfrscc_cast_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sfrscc_cast_lib PUBLIC sfrscc_core sfrscc_analysis sfrscc_io sfrscc_render)
 
 add_executable(sfrscc_cast sfrscc_cast.cc)
 target_link_libraries(sfrscc_cast PRIVATE sfrscc_cast_lib)
+
+# The slump-flow test (EN 12350-8) and its Roussel & Coussot reading.
+add_executable(sfrscc_slump sfrscc_slump.cc)
+target_link_libraries(sfrscc_slump PRIVATE sfrscc_cast_lib)
 
 # The library sfrscc_render (src/render) owns the plain name; the program is still sfrscc_render.
 add_executable(sfrscc_render_app sfrscc_render.cc)

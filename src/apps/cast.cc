@@ -83,6 +83,16 @@ core::WorldConfig world_config_from(const io::Scenario& s, double m_mean) {
   return cfg;
 }
 
+core::ElementGradation element_gradation_from(const io::Scenario& s) {
+  core::ElementGradation g;
+  g.paste_layer_m = s.gradation.paste_layer_m;
+  for (const auto& f : s.gradation.fractions)
+    g.fractions.push_back({f.name, f.d_min_m, f.d_max_m, s.mix.component_kg_per_m3(f.mix_component), f.density_kg_per_m3,
+                           f.distribution == io::SizeDistribution::kMassUniform ? core::CoreFraction::Distribution::kMassUniform
+                                                                                : core::CoreFraction::Distribution::kNumberUniform});
+  return g;
+}
+
 core::FibreShape fibre_shape_from(const io::FibreSection& f) {
   core::FibreShape s;
   s.kind = f.shape == io::FibreShape::kStraight ? core::FibreShape::Kind::kStraight : core::FibreShape::Kind::kHooked4D;
@@ -100,12 +110,7 @@ Cast::Cast(const io::Scenario& s, const std::string& yaml) : scenario_(s), scena
   const double volume = size.prod();
   pour_volume_m3_ = s.inlet.pour_volume_m3.value_or(volume);
   // Elements of the gradation, for the poured volume.
-  core::ElementGradation g;
-  g.paste_layer_m = s.gradation.paste_layer_m;
-  for (const auto& f : s.gradation.fractions)
-    g.fractions.push_back({f.name, f.d_min_m, f.d_max_m, s.mix.component_kg_per_m3(f.mix_component), f.density_kg_per_m3,
-                           f.distribution == io::SizeDistribution::kMassUniform ? core::CoreFraction::Distribution::kMassUniform
-                                                                                : core::CoreFraction::Distribution::kNumberUniform});
+  const core::ElementGradation g = element_gradation_from(s);
   const double non_fibre = s.mix.total_kg_per_m3() - s.mix.fibres_kg_per_m3;
   elements_ = core::generate_elements(g, pour_volume_m3_, non_fibre * pour_volume_m3_, rng_);
   if (!s.gradation.scale_density_to_mix) {

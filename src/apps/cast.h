@@ -37,6 +37,8 @@ struct CastProgress {
 // The engine configuration a scenario asks for (contact laws from raw or physical inputs).
 core::WorldConfig world_config_from(const io::Scenario& s, double mean_element_mass_kg);
 core::FibreShape fibre_shape_from(const io::FibreSection& f);
+// The element core fractions of the scenario's gradation, with their masses from the mix.
+core::ElementGradation element_gradation_from(const io::Scenario& s);
 
 class Cast {
  public:

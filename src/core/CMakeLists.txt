@@ -6,6 +6,7 @@ add_library(sfrscc_core
   mix.cc
   placement.cc
   world.cc
+  walls.cc
   world_forces.cc)
 target_include_directories(sfrscc_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sfrscc_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::BULLET)

@@ -104,12 +104,17 @@ uint32_t World::add_fibre(const Vec3& x, const Quat& q, const Vec3& v, const Vec
 }
 
 void World::add_wall(const Wall& w) {
-  walls_.push_back(Wall{w.normal.normalized(), w.offset_m});
+  Wall copy = w;
+  copy.normal = w.normal.normalized();
+  set_wall_time(copy, time_s_);
+  walls_.push_back(copy);
+  wall_ref_m_.push_back(copy.displacement_m);
   invalidate();
 }
 
 void World::set_walls(const std::vector<Wall>& walls) {
   walls_.clear();
+  wall_ref_m_.clear();
   for (const auto& w : walls) add_wall(w);
 }
 
@@ -334,9 +339,23 @@ void World::check_finite() const {
   }
 }
 
+void World::move_walls(double t_s) {
+  for (Wall& w : walls_) set_wall_time(w, t_s);
+}
+
+bool World::walls_moved_half_skin() const {
+  for (size_t w = 0; w < walls_.size(); ++w)
+    if ((walls_[w].displacement_m - wall_ref_m_[w]).norm() > 0.5 * config_.skin_m) return true;
+  return false;
+}
+
 void World::compute_forces() {
   update_fibre_angular_velocity();
-  if (needs_rebuild()) rebuild();
+  // A wall that moved half the skin may have come within reach of bodies not in the list.
+  if (needs_rebuild() || walls_moved_half_skin()) {
+    rebuild();
+    for (size_t w = 0; w < walls_.size(); ++w) wall_ref_m_[w] = walls_[w].displacement_m;
+  }
   evaluate_pairs();
   gather_forces();
   forces_valid_ = true;
@@ -347,6 +366,7 @@ void World::step(int n) {
   for (int i = 0; i < n; ++i) {
     if (!forces_valid_) {
       update_members();
+      move_walls(time_s_);
       compute_forces();
     }
     // Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Velocity-dependent forces
@@ -354,6 +374,7 @@ void World::step(int n) {
     kick(0.5 * dt_s_);
     drift(dt_s_);
     update_members();
+    move_walls(time_s_ + dt_s_);  // the walls at the time of the drifted positions
     compute_forces();
     kick(0.5 * dt_s_);
     time_s_ += dt_s_;

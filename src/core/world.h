@@ -14,16 +14,13 @@
 #include "core/fibre_geometry.h"
 #include "core/params.h"
 #include "core/types.h"
+#include "core/walls.h"
 
 namespace sfrscc::core {
 
 class BroadPhase;
 
-// A formwork wall: the half-space n.x >= offset is inside; distance = n.x - offset.
-struct Wall {
-  Vec3 normal = Vec3::UnitZ();
-  double offset_m = 0.0;
-};
+// Formwork walls (planes, the moving slump cone): core/walls.h.
 
 // The open-top mould [0,size]^3 (origin at a bottom corner, z up): floor and four sides.
 std::vector<Wall> open_box_walls(const Vec3& size_m);
@@ -92,6 +89,7 @@ class World {
   const FibreGeometry& fibre_geometry() const { return fibre_geometry_; }
   uint32_t add_fibre(const Vec3& position_m, const Quat& orientation, const Vec3& velocity_m_per_s = Vec3::Zero(),
                      const Vec3& angular_momentum_N_m_s = Vec3::Zero());
+  // Walls move as their WallMotion prescribes (poses are set at every force evaluation).
   void add_wall(const Wall& w);
   void set_walls(const std::vector<Wall>& walls);
   const std::vector<Wall>& walls() const { return walls_; }
@@ -155,6 +153,10 @@ class World {
   void drift(double h);
   double element_interaction_radius(uint32_t e) const;
   void check_finite() const;
+  // Poses of the moving walls at time t; true when one moved more than half the skin since
+  // the last Verlet rebuild (the list must then be rebuilt, as for a body).
+  void move_walls(double t_s);
+  bool walls_moved_half_skin() const;
 
   WorldConfig config_;
   ElementArrays elements_;
@@ -162,6 +164,7 @@ class World {
   FibreGeometry fibre_geometry_;
   bool has_fibre_geometry_ = false;
   std::vector<Wall> walls_;
+  std::vector<Vec3> wall_ref_m_;  // wall displacement at the last rebuild
   std::unique_ptr<BroadPhase> broad_phase_;
   std::vector<int> element_proxy_, fibre_proxy_first_;
   std::unique_ptr<Pairs> pairs_;

@@ -109,10 +109,10 @@ void World::rebuild() {
   for (uint32_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
     for (size_t e = 0; e < ne; ++e)
-      if (wall.normal.dot(X[e]) - wall.offset_m - elements_.outer_radius_m[e] < skin)
+      if (wall_distance_m(wall, X[e]) - elements_.outer_radius_m[e] < skin)
         keys.push_back(pair_key(uint32_t(e), kWallBit | w));
     for (size_t s = 0; s < nf * M; ++s)
-      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f - film_fw < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+      if (wall_distance_m(wall, XM[s]) - r_f - film_fw < skin) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
   }
   std::sort(keys.begin(), keys.end());
 
@@ -203,8 +203,8 @@ void World::evaluate_pairs() {
     const bool wall = is_wall(b);
     if (wall) {
       const Wall& W = walls_[b & ~kWallBit];
-      n = W.normal;
-      dist = n.dot(xa) - W.offset_m;
+      dist = wall_distance_m(W, xa, n);
+      vb = W.velocity_m_per_s;  // a moving wall (the lifted cone) drags what it touches
     } else {
       sphere(b, xb, vb, wb);
       const Vec3 d = xa - xb;

@@ -772,6 +772,15 @@ void parse_output(const MapReader& r, OutputSection& output) {
   read_bool(r, "xdmf", output.xdmf);
 }
 
+void parse_slump_flow(const MapReader& r, SlumpFlowSection& slump) {
+  read_number(r, "cone_base_diameter_mm", above(0.0, 10000.0), kMillimetre, slump.cone_base_diameter_m);
+  read_number(r, "cone_top_diameter_mm", above(0.0, 10000.0), kMillimetre, slump.cone_top_diameter_m);
+  read_number(r, "cone_height_mm", above(0.0, 10000.0), kMillimetre, slump.cone_height_m);
+  read_number(r, "lift_time_s", above(0.0, 60.0), kSecond, slump.lift_time_s);
+  read_number(r, "fill_settle_s", closed(0.0, 100.0), kSecond, slump.fill_settle_s);
+  read_number(r, "measure_diameter_mm", above(0.0, 100000.0), kMillimetre, slump.measure_diameter_m);
+}
+
 Scenario parse_root(const std::string& file, const YAML::Node& root) {
   if (!root.IsMap()) {
     fail(file, line_of(root, 1), "(root)", render(root),
@@ -779,7 +788,7 @@ Scenario parse_root(const std::string& file, const YAML::Node& root) {
   }
   const MapReader r(file, root, "", 1,
                     {"name", "seed", "threads", "mix", "gradation", "fibre", "contact", "formwork",
-                     "inlet", "time", "output"});
+                     "inlet", "time", "output", "slump_flow"});
   Scenario s;
   read_string(r, "name", s.name, Need::kRequired);
   read_integer<uint64_t>(r, "seed", 0, std::numeric_limits<uint64_t>::max(), s.seed);
@@ -818,6 +827,13 @@ Scenario parse_root(const std::string& file, const YAML::Node& root) {
                                         {"snapshot_period_s", "images", "image_size_px", "grid",
                                          "experimental", "xdmf"})) {
     parse_output(*section, s.output);
+  }
+  if (const auto section = read_section(r, "slump_flow", Need::kOptional,
+                                        {"cone_base_diameter_mm", "cone_top_diameter_mm", "cone_height_mm",
+                                         "lift_time_s", "fill_settle_s", "measure_diameter_mm"})) {
+    SlumpFlowSection slump;
+    parse_slump_flow(*section, slump);
+    s.slump_flow = slump;
   }
   return s;
 }
@@ -984,12 +1000,17 @@ bool operator==(const OutputSection& a, const OutputSection& b) {
   return std::tie(a.snapshot_period_s, a.images, a.image_size_px, a.grid, a.experimental, a.xdmf) ==
          std::tie(b.snapshot_period_s, b.images, b.image_size_px, b.grid, b.experimental, b.xdmf);
 }
+bool operator==(const SlumpFlowSection& a, const SlumpFlowSection& b) {
+  return std::tie(a.cone_base_diameter_m, a.cone_top_diameter_m, a.cone_height_m, a.lift_time_s, a.fill_settle_s,
+                  a.measure_diameter_m) == std::tie(b.cone_base_diameter_m, b.cone_top_diameter_m, b.cone_height_m,
+                                                    b.lift_time_s, b.fill_settle_s, b.measure_diameter_m);
+}
 
 bool operator==(const Scenario& a, const Scenario& b) {
   return a.name == b.name && a.seed == b.seed && a.threads == b.threads && a.mix == b.mix &&
          a.gradation == b.gradation && a.fibre == b.fibre && a.contact == b.contact &&
          a.formwork == b.formwork &&
-         a.inlet == b.inlet && a.time == b.time && a.output == b.output;
+         a.inlet == b.inlet && a.time == b.time && a.output == b.output && a.slump_flow == b.slump_flow;
 }
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& name_for_messages) {
@@ -1143,6 +1164,17 @@ std::string to_yaml(const Scenario& s) {
   }
   w.boolean("xdmf", s.output.xdmf);
   w.end();
+  if (s.slump_flow) {  // written only when present: cast scenarios stay as they were
+    const SlumpFlowSection& f = *s.slump_flow;
+    w.begin("slump_flow");
+    w.number("cone_base_diameter_mm", f.cone_base_diameter_m, kMillimetre);
+    w.number("cone_top_diameter_mm", f.cone_top_diameter_m, kMillimetre);
+    w.number("cone_height_mm", f.cone_height_m, kMillimetre);
+    w.number("lift_time_s", f.lift_time_s, kSecond);
+    w.number("fill_settle_s", f.fill_settle_s, kSecond);
+    w.number("measure_diameter_mm", f.measure_diameter_m, kMillimetre);
+    w.end();
+  }
   return w.finish();
 }
 

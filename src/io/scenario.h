@@ -241,6 +241,19 @@ struct OutputSection {
   bool xdmf = true;                     // XDMF sidecar next to the HDF5 cast file (ParaView)
 };
 
+// The slump-flow test (EN 12350-8, validation.md "Fresh-concrete tests"), read by sfrscc_slump
+// only; cast scenarios leave it out. The Abrams cone (a frustum, base Ø 200 mm, top Ø 100 mm,
+// height 300 mm, Ω = 5.498 L) stands on the base plate (the floor z = 0), is filled with the
+// mix's elements, which settle in it, and is lifted vertically by its height in lift_time_s.
+struct SlumpFlowSection {
+  double cone_base_diameter_m = 200.0 / 1000.0;
+  double cone_top_diameter_m = 100.0 / 1000.0;
+  double cone_height_m = 300.0 / 1000.0;
+  double lift_time_s = 2.0;        // EN 12350-8: 1–3 s
+  double fill_settle_s = 1.5;      // at most this long for the filled cone to settle before the lift
+  double measure_diameter_m = 500.0 / 1000.0;  // T500: time for the spread to reach this diameter
+};
+
 struct Scenario {
   std::string name;
   uint64_t seed = 1;
@@ -253,6 +266,7 @@ struct Scenario {
   InletSection inlet{};
   TimeSection time{};
   OutputSection output{};
+  std::optional<SlumpFlowSection> slump_flow;  // absent: not a slump-flow scenario
 };
 
 // Exact comparison of every field (numbers with ==): the round trip must be lossless.
@@ -272,6 +286,7 @@ bool operator==(const InletSection& a, const InletSection& b);
 bool operator==(const TimeSection& a, const TimeSection& b);
 bool operator==(const ExperimentalEta& a, const ExperimentalEta& b);
 bool operator==(const OutputSection& a, const OutputSection& b);
+bool operator==(const SlumpFlowSection& a, const SlumpFlowSection& b);
 bool operator==(const Scenario& a, const Scenario& b);
 inline bool operator!=(const Scenario& a, const Scenario& b) { return !(a == b); }
 

@@ -6,5 +6,6 @@ sfrscc_add_gtest(sfrscc_analysis_test
     inductive_test.cc
     ellipse_test.cc
     report_test.cc
+    slump_test.cc
   LIBS sfrscc_analysis
   LABELS analysis)

@@ -161,9 +161,30 @@ TEST(Scenario, ShippedScenariosLoad) {
   // The reference documents the defaults: apart from its name and the experimental values it
   // is the C1 scenario, and its contact section is the engine's.
   EXPECT_EQ(reference.contact, ContactSection{});
+  // It also documents the optional slump_flow section (EN 12350-8 defaults), which casts leave out.
+  ASSERT_TRUE(reference.slump_flow.has_value());
+  EXPECT_EQ(*reference.slump_flow, SlumpFlowSection{});
+  EXPECT_FALSE(c1.slump_flow.has_value());
   Scenario renamed = reference;
   renamed.name = c1.name;
+  renamed.slump_flow.reset();
   EXPECT_EQ(renamed, c1);
+  // The shipped slump-flow scenario: the Abrams cone of EN 12350-8, lifted in 1–3 s.
+  const Scenario slump = load_scenario(kScenarioDir + "/slump.yaml");
+  ASSERT_TRUE(slump.slump_flow.has_value());
+  EXPECT_EQ(slump.slump_flow->cone_base_diameter_m, 0.200);
+  EXPECT_EQ(slump.slump_flow->cone_top_diameter_m, 0.100);
+  EXPECT_EQ(slump.slump_flow->cone_height_m, 0.300);
+  EXPECT_GE(slump.slump_flow->lift_time_s, 1.0);
+  EXPECT_LE(slump.slump_flow->lift_time_s, 3.0);
+  EXPECT_EQ(slump.contact, ContactSection{});  // the casts' parameter set
+}
+
+TEST(Scenario, SlumpFlowBadValuesNameKeyAndRange) {
+  expect_error(kBase + "slump_flow:\n  lift_time_s: 0\n",
+               {"test.yaml:", "key 'slump_flow.lift_time_s' = 0", "(0, 60] s"});
+  expect_error(kBase + "slump_flow:\n  cone_height_mm: -300\n", {"key 'slump_flow.cone_height_mm' = -300", "mm"});
+  expect_error(kBase + "slump_flow:\n  cone_volume_l: 5\n", {"slump_flow.cone_volume_l"});
 }
 
 void expect_round_trip(const Scenario& s) {
@@ -174,7 +195,7 @@ void expect_round_trip(const Scenario& s) {
 }
 
 TEST(Scenario, ShippedScenariosRoundTrip) {
-  for (const char* name : {"c1", "c2", "c3", "quick", "reference"}) {
+  for (const char* name : {"c1", "c2", "c3", "quick", "reference", "slump"}) {
     SCOPED_TRACE(name);
     expect_round_trip(load_scenario(kScenarioDir + "/" + name + ".yaml"));
   }

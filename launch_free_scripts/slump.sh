@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The slump-flow check (EN 12350-8, validation.md "Fresh-concrete tests"): installs what is
+# missing, builds, runs sfrscc_slump on the reference parameter set and on the Roussel &
+# Coussot sweep (contact laws derived from tau0 = 15, 35, 80 Pa through the scenario's
+# physical-input path), one run after the other, and prints a table.
+# usage: launch_free_scripts/slump.sh [--out DIR] [--threads N] [--only reference|sweep] [--tau0 "15 35 80"]
+# Each run takes a few minutes on one core (README "Slump flow").
+set -eo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+out="$SFRSCC_SRC/out/slump"
+threads=1
+only=""
+taus="15 35 80"
+viscosity_Pa_s=50   # plastic viscosity given with tau0 (both or neither: scenario rule)
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --out) out="$2"; shift 2 ;;
+    --threads) threads="$2"; shift 2 ;;
+    --only) only="$2"; shift 2 ;;
+    --tau0) taus="$2"; shift 2 ;;
+    -h|--help) sed -n 2,7p "$0"; exit 0 ;;
+    *) echo "slump.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+ensure_deps
+build_tree "$SFRSCC_BUILD"
+exe="$SFRSCC_BUILD/devel/lib/sfrscc_dem/sfrscc_slump"
+[[ -x "$exe" ]] || exe="$SFRSCC_BUILD/bin/sfrscc_slump"
+base="$SFRSCC_SRC/launch_free_scripts/scenarios/slump.yaml"
+mkdir -p "$out"
+runs=()
+if [[ "$only" != "sweep" ]]; then
+  OMP_NUM_THREADS="$threads" "$exe" --scenario "$base" --out "$out/reference" --threads "$threads"
+  runs+=("$out/reference")
+fi
+if [[ "$only" != "reference" ]]; then
+  for tau in $taus; do
+    scen="$out/slump_tau0_${tau}.yaml"
+    # The reference scenario with the physical rheology inputs (a contact section appended).
+    sed "s/^name: slump_reference/name: slump_tau0_${tau}/" "$base" > "$scen"
+    printf 'contact:\n  paste_yield_stress_Pa: %s\n  plastic_viscosity_Pa_s: %s\n' "$tau" "$viscosity_Pa_s" >> "$scen"
+    OMP_NUM_THREADS="$threads" "$exe" --scenario "$scen" --out "$out/tau0_${tau}" --threads "$threads"
+    runs+=("$out/tau0_${tau}")
+  done
+fi
+/usr/bin/python3 - "${runs[@]}" <<'PY'
+import json, sys
+print(f"{'run':<22}{'SF mm':>8}{'T500 s':>8}{'tau0 in':>9}{'tau0 read':>10}{'err %':>7}{'h/d_el':>8}{'stopped':>9}{'wall s':>8}")
+for d in sys.argv[1:]:
+    r = json.load(open(d + "/slump.json"))
+    t500 = "-" if r["t500_s"] is None else f"{r['t500_s']:.2f}"
+    h = r["mean_thickness_mm"] / r["mean_element_diameter_mm"]
+    print(f"{r['scenario']:<22}{r['sf_mm']:>8.0f}{t500:>8}{r['tau0_input_Pa']:>9.1f}{r['tau0_read_Pa']:>10.1f}"
+          f"{100*r['tau0_relative_error']:>7.0f}{h:>8.2f}{str(r['stopped']):>9}{r['wall_time_s']:>8.0f}")
+print("targets: tau0 read within 15 % of input; reference SF 600-750 mm, T500 2-5 s (validation.md)")
+PY
