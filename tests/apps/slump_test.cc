@@ -52,8 +52,9 @@ TEST(SlumpFlowRun, TinyConeCollapsesSpreadsAndStops) {
   EXPECT_GT(r.sf_m, 1.3 * 0.100);
   EXPECT_LT(std::abs(r.d_x_m - r.d_y_m), 0.25 * r.sf_m);
   // A spread does not shrink back: the final SF is within 5 % of the widest measured.
-  EXPECT_GE(r.sf_m, 0.95 * *std::max_element(r.d_x_hist_m.begin(), r.d_x_hist_m.end()) * 0.5 +
-                        0.95 * *std::max_element(r.d_y_hist_m.begin(), r.d_y_hist_m.end()) * 0.5 - 0.02);
+  const double widest_m = 0.5 * (*std::max_element(r.d_x_hist_m.begin(), r.d_x_hist_m.end()) +
+                                  *std::max_element(r.d_y_hist_m.begin(), r.d_y_hist_m.end()));
+  EXPECT_GE(r.sf_m, 0.95 * widest_m);
   // The T150 time lies inside the run, after the start of the lift, and the history starts at
   // the cone's base diameter (the heap stands in the cone at t = 0).
   EXPECT_GT(r.t500_s, 0.0);
