@@ -117,14 +117,14 @@ void World::rebuild() {
   for (const auto& l : local) total += l.size();
   keys.reserve(total + ne + nf * 4);
   for (const auto& l : local) keys.insert(keys.end(), l.begin(), l.end());
-  // Walls are planes: a direct distance test per sphere (no proxies needed).
+  // Walls (planes, the slump cone): a direct distance test per sphere (no proxies needed).
   for (uint32_t w = 0; w < walls_.size(); ++w) {
     const Wall& wall = walls_[w];
     for (size_t e = 0; e < ne; ++e)
-      if (wall.normal.dot(X[e]) - wall.offset_m - elements_.outer_radius_m[e] < SE[e])
+      if (wall_distance_m(wall, X[e]) - elements_.outer_radius_m[e] < SE[e])
         keys.push_back(pair_key(uint32_t(e), kWallBit | w));
     for (size_t s = 0; s < nf * M; ++s)
-      if (wall.normal.dot(XM[s]) - wall.offset_m - r_f - film_fw < SF[s / M]) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+      if (wall_distance_m(wall, XM[s]) - r_f - film_fw < SF[s / M]) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
   }
   std::sort(keys.begin(), keys.end());
 
@@ -219,7 +219,8 @@ void World::evaluate_pairs() {
         default: reach = r_f + sp.clump_wall.paste_film_m; break;
       }
     const Wall* W = wall ? &walls_[b & ~kWallBit] : nullptr;
-    const double wall_dist = wall ? W->normal.dot(xa) - W->offset_m : 0.0;
+    Vec3 wall_normal = Vec3::UnitZ();
+    const double wall_dist = wall ? wall_distance_m(*W, xa, wall_normal) : 0.0;
     const Vec3 d = wall ? Vec3::Zero() : Vec3(xa - position(b));
     if (wall ? wall_dist >= reach : d.squaredNorm() >= reach * reach) {
       // Apart: forget shear, slider and bridge (S >= S_rup breaks it); no force is written,
@@ -244,8 +245,9 @@ void World::evaluate_pairs() {
     Vec3 n;
     double dist;
     if (wall) {
-      n = W->normal;
       dist = wall_dist;
+      n = wall_normal;
+      vb = W->velocity_m_per_s;  // a moving wall (the lifted cone) drags what it touches
     } else {
       xb = position(b);
       motion(b, xb, vb, wb);
