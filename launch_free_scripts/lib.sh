@@ -42,6 +42,18 @@ build_tree() {
   cmake --build "$dir" -j"${SFRSCC_JOBS:-2}" >&2 || return 1
 }
 
+# prepare: the Debian packages and an up-to-date build, or with SFRSCC_NO_BUILD=1 the build tree
+# as it is (the tests run the scripts on the very tree ctest runs in, which must not rebuild
+# under them; SFRSCC_BUILD_DIR names it).
+prepare() {
+  if [[ "${SFRSCC_NO_BUILD:-0}" == 1 ]]; then
+    [[ -d "$SFRSCC_BUILD/devel/lib/sfrscc_dem" ]] && return 0
+    sfrscc_log "SFRSCC_NO_BUILD=1 but $SFRSCC_BUILD/devel/lib/sfrscc_dem does not exist (build first)"
+    return 1
+  fi
+  ensure_deps && build_tree "$SFRSCC_BUILD"
+}
+
 # ros_env: the devel space of the build (not set -u safe, so sourced with nounset off).
 ros_env() {
   local had_u=0; [[ $- == *u* ]] && had_u=1 && set +u
@@ -49,6 +61,11 @@ ros_env() {
   [[ -f "$SFRSCC_BUILD/devel/setup.bash" ]] && source "$SFRSCC_BUILD/devel/setup.bash"
   [[ $had_u -eq 1 ]] && set -u
   return 0
+}
+
+# master_answers: the master of ROS_MASTER_URI answers (bounded: 3 s).
+master_answers() {
+  timeout 3 /usr/bin/python3 -c 'import os, xmlrpc.client; xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).getPid("/sfrscc_probe")' >/dev/null 2>&1
 }
 
 # free_port: an unused loopback TCP port.

@@ -6,7 +6,7 @@ set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 node="${1:-/sfrscc_dem_node}"
 ros_env
-[[ -n "${ROS_MASTER_URI:-}" ]] || { sfrscc_log "set ROS_MASTER_URI to the node's master (ros_cast.sh prints it)"; exit 2; }
+[[ -n "${ROS_MASTER_URI:-}" ]] || { sfrscc_log "set ROS_MASTER_URI to the node's master (cast.sh prints it)"; exit 2; }
 export ROS_IP="${ROS_IP:-127.0.0.1}"
 ros_home="$(mktemp -d "${TMPDIR:-/tmp}/sfrscc_monitor.XXXXXX")"
 export ROS_HOME="$ros_home"
@@ -16,10 +16,14 @@ trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
 fifo="$ros_home/status"; mkfifo "$fifo"
-/usr/bin/python3 /usr/bin/rostopic echo -p "$node/status" >"$fifo" 2>/dev/null &
+# -u: unbuffered, or the last rows (with "done") would sit in a pipe buffer.
+/usr/bin/python3 -u /usr/bin/rostopic echo -p "$node/status" >"$fifo" 2>/dev/null &
 echo_pid=$!
-# -p prints CSV: field names first, then one row per message.
-awk -F, '
+# -p prints CSV: field names first, then one row per message. mawk (Debian's awk) reads a pipe
+# in blocks unless interactive: the last rows would wait for more input that never comes.
+awk_cmd=(awk)
+if [[ "$(awk -W version 2>&1 || true)" == *mawk* ]]; then awk_cmd+=(-W interactive); fi
+"${awk_cmd[@]}" -F, '
   /^%time/ { for (i = 1; i <= NF; ++i) c[$i] = i; next }
   function v(n) { return $(c["field." n]) }
   {

@@ -1,20 +1,36 @@
 #!/usr/bin/env bash
-# Images (top.png, side.png, fibres.png) from an HDF5 cast file, via sfrscc_render; no display.
-# usage: launch_free_scripts/render.sh FILE.h5 [--out DIR] [--snapshot N] [--size PX]
+# Images (top.png, side.png, fibres.png) from an HDF5 cast file or from a bag recorded by
+# cast.sh --record, via sfrscc_render; no display, no ROS master needed.
+# usage: launch_free_scripts/render.sh FILE [--out DIR] [--snapshot N | --time S] [--size PX]
+#   FILE: a cast file (final state by default, --snapshot N for another) or a bag (its last
+#   fibre poses by default, --time S for the last one at or before sim time S).
+#   Default DIR: images/ (cast file) or bag_images/ (bag) beside FILE.
+#   SFRSCC_NO_BUILD=1 runs the build tree as it is (SFRSCC_BUILD_DIR names it), e.g. in tests.
 set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-[[ $# -ge 1 && -f "$1" ]] || { echo "usage: $0 FILE.h5 [--out DIR] [--snapshot N] [--size PX]" >&2; exit 2; }
+usage() { sed -n 4,7p "$0" >&2; exit 2; }
+[[ $# -ge 1 && -f "$1" ]] || { [[ $# -ge 1 ]] && sfrscc_log "no file '$1'"; usage; }
 file="$1"; shift
-out="$(dirname "$file")/images"
+# By content, not by name: a bag starts with "#ROSBAG", an HDF5 file with "\x89HDF".
+if [[ "$(head -c 7 "$file")" == "#ROSBAG" ]]; then kind=bag; else kind=h5; fi
+out=""
 args=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --out) out="$2"; shift 2 ;;
-    --snapshot|--size) args+=("$1" "$2"); shift 2 ;;
-    *) echo "usage: $0 FILE.h5 [--out DIR] [--snapshot N] [--size PX]" >&2; exit 2 ;;
+    --out) [[ $# -ge 2 ]] || usage; out="$2"; shift 2 ;;
+    --snapshot|--time|--size) [[ $# -ge 2 ]] || usage; args+=("$1" "$2"); shift 2 ;;
+    *) sfrscc_log "unknown option $1"; usage ;;
   esac
 done
-ensure_deps
-build_tree "$SFRSCC_BUILD"
-"$SFRSCC_BUILD/devel/lib/sfrscc_dem/sfrscc_render" "$file" --out "$out" "${args[@]}"
+if [[ -z "$out" ]]; then
+  if [[ $kind == bag ]]; then out="$(dirname "$file")/bag_images"; else out="$(dirname "$file")/images"; fi
+fi
+prepare
+render_exe="$SFRSCC_BUILD/devel/lib/sfrscc_dem/sfrscc_render"
+[[ -x "$render_exe" ]] || { sfrscc_log "no $render_exe"; exit 1; }
+if [[ $kind == bag ]]; then
+  "$render_exe" --bag "$file" --out "$out" "${args[@]}"
+else
+  "$render_exe" "$file" --out "$out" "${args[@]}"
+fi
 echo "images: $out/top.png $out/side.png $out/fibres.png"

@@ -1,5 +1,5 @@
 # The cast driver (no ROS) and the command-line programs.
-add_library(sfrscc_cast_lib cast.cc)
+add_library(sfrscc_cast_lib cast.cc render_cli.cc)
 target_include_directories(sfrscc_cast_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sfrscc_cast_lib PUBLIC sfrscc_core sfrscc_analysis sfrscc_io sfrscc_render)
 
@@ -7,6 +7,10 @@ add_executable(sfrscc_cast sfrscc_cast.cc)
 target_link_libraries(sfrscc_cast PRIVATE sfrscc_cast_lib)
 
 # The library sfrscc_render (src/render) owns the plain name; the program is still sfrscc_render.
-add_executable(sfrscc_render_app sfrscc_render.cc)
-set_target_properties(sfrscc_render_app PROPERTIES OUTPUT_NAME sfrscc_render)
-target_link_libraries(sfrscc_render_app PRIVATE sfrscc_cast_lib)
+# With ROS, src/ros builds the program instead (the same render_main() plus a bag reader), so
+# that only src/ros links ROS libraries.
+if(NOT SFRSCC_WITH_ROS)
+  add_executable(sfrscc_render_app sfrscc_render.cc)
+  set_target_properties(sfrscc_render_app PROPERTIES OUTPUT_NAME sfrscc_render)
+  target_link_libraries(sfrscc_render_app PRIVATE sfrscc_cast_lib)
+endif()

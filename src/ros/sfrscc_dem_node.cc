@@ -11,6 +11,9 @@
 // ~image_period (sim s, 0 = no images), ~image_size (px, default the scenario's),
 // ~threads (0 = the scenario's), ~seed (overrides the scenario's), ~publish_clock (false),
 // ~linger (wall s to stay up after the final "done", 1.0).
+// Topics (private): fibres/poses, fibres/states, orientation, status, concrete, markers,
+// image/{top,side,fibres}, scenario (std_msgs/String, latched: the resolved scenario YAML), and
+// /clock with ~publish_clock.
 #include <omp.h>
 
 #include <atomic>
@@ -35,6 +38,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -234,7 +238,9 @@ class Publisher {
       p.position.x = f.fibres.centroid_m[i].x();
       p.position.y = f.fibres.centroid_m[i].y();
       p.position.z = f.fibres.centroid_m[i].z();
-      const Eigen::Quaterniond q = f.fibre_orientation[i].normalized();
+      // As the engine holds it (unit, renormalised every step) and as the cast file stores it:
+      // a bag then renders the same pixels as the cast file (sfrscc_render --bag).
+      const Eigen::Quaterniond& q = f.fibre_orientation[i];
       p.orientation.w = q.w();
       p.orientation.x = q.x();
       p.orientation.y = q.y();
@@ -496,6 +502,13 @@ int main(int argc, char** argv) {
              scenario.name.c_str(), cast.element_set().size(), cast.fibre_count_total(), cast.time_step_s(),
              omp_get_max_threads(), out_dir.c_str());
 
+    // The resolved scenario, latched: what a bag needs besides the fibre poses to render and
+    // analyse a state (mould, grid, fibre shape, experimental values), as /scenario of the cast file.
+    ros::Publisher scenario_pub = pn.advertise<std_msgs::String>("scenario", 1, true);
+    std_msgs::String scenario_msg;
+    scenario_msg.data = yaml;
+    scenario_pub.publish(scenario_msg);
+
     Mailbox box;
     std::mutex render_mutex;
     Publisher publisher(pn, cast, out_dir, image_size, publish_clock, publish_clock, box, render_mutex);
@@ -579,6 +592,10 @@ int main(int argc, char** argv) {
     ROS_INFO("sfrscc_dem_node: cast %s after %lld steps in %.1f s; cast file %s", result.interrupted ? "interrupted" : "done",
              static_cast<long long>(result.steps), result.wall_time_s, result.h5_path.c_str());
     for (const auto& im : result.images) ROS_INFO("sfrscc_dem_node: image %s", im.c_str());
+    if (!result.interrupted && cast.world().fibres().size() > 0)
+      ROS_INFO_STREAM("sfrscc_dem_node: final state\n"
+                      << apps::orientation_table(analysis::analyse_orientation(cast.fibre_set(), cast.analysis_options()),
+                                                 cast.scenario().output.experimental));
     // Let latched subscribers get the final status before the node goes away.
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(linger);
     // A Ctrl-C after a complete cast ends the wait early.

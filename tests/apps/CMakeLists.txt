@@ -6,3 +6,8 @@ target_compile_definitions(cast_test PRIVATE
   SFRSCC_CAST_EXE="$<TARGET_FILE:sfrscc_cast>"
   SFRSCC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/launch_free_scripts/scenarios")
 add_dependencies(cast_test sfrscc_cast)
+
+sfrscc_add_gtest(render_cli_test
+  SOURCES render_cli_test.cc
+  LIBS sfrscc_cast_lib
+  LABELS apps)

@@ -8,3 +8,15 @@ target_include_directories(ros_node_test SYSTEM PRIVATE ${CATKIN_DEVEL_PREFIX}/i
 target_compile_definitions(ros_node_test PRIVATE
   SFRSCC_NODE_EXE="$<TARGET_FILE:sfrscc_dem_node>"
   SFRSCC_QUICK_SCENARIO="${PROJECT_SOURCE_DIR}/launch_free_scripts/scenarios/quick.yaml")
+
+# The launch-free scripts on this build tree (SFRSCC_NO_BUILD): cast.sh --record with a private
+# master, monitor.sh, render.sh of a bag and of a cast file, Ctrl-C of cast.sh.
+sfrscc_add_gtest(ros_scripts_test
+  SOURCES scripts_test.cc
+  LIBS sfrscc_bag_state sfrscc_cast_lib ${catkin_LIBRARIES}
+  LABELS ros)
+add_dependencies(ros_scripts_test sfrscc_dem_node sfrscc_render_app ${${PROJECT_NAME}_EXPORTED_TARGETS})
+target_include_directories(ros_scripts_test SYSTEM PRIVATE ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+target_compile_definitions(ros_scripts_test PRIVATE
+  SFRSCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SFRSCC_BUILD_DIR="${CMAKE_BINARY_DIR}")

@@ -1,0 +1,134 @@
+// sfrscc_render's main (apps::render_main): arguments, the refusal of --bag without ROS, and one
+// pipeline for every source: a state handed over by a bag reader renders the same pixels as the
+// cast file it came from, and as the cast's own final images.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "apps/cast.h"
+#include "apps/render_cli.h"
+
+namespace sfrscc::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A 40 mm mould and six short fibres (as in cast_test), 64 px images.
+const char* kTinyScenario = R"(
+name: tiny
+seed: 3
+mix: {cement_kg_per_m3: 425, sand_0_5_kg_per_m3: 1325, sand_5_10_kg_per_m3: 150, gravel_10_20_kg_per_m3: 250,
+      water_kg_per_m3: 200, superplasticizer_kg_per_m3: 4.5, activator_kg_per_m3: 5.85, fibres_kg_per_m3: 60}
+gradation:
+  fractions:
+    - {name: sand, d_min_mm: 5, d_max_mm: 10, mix_component: sand_5_10, density_kg_per_m3: 2650, distribution: mass_uniform}
+  paste_layer_mm: 3.0
+fibre: {shape: straight, length_mm: 20, diameter_mm: 0.75, spheres: 43, count: 6}
+formwork: {size_mm: [40, 40, 40], open_top: true}
+inlet: {centre_mm: [20, 20], height_mm: 60, radius_mm: 12, flow_rate_l_per_s: 0.4}
+time: {dt_s: auto, max_time_s: 0.25, settle_kinetic_energy_J: 2.0e-6, settle_hold_s: 0.02}
+output: {snapshot_period_s: 0.05, images: true, image_size_px: 64, grid: [2, 2, 2], xdmf: false}
+)";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sfrscc_render_cli_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+int run(std::vector<std::string> args, const BagStateReader& reader, std::string* err = nullptr) {
+  args.insert(args.begin(), "sfrscc_render");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  ::testing::internal::CaptureStderr();
+  const int rc = render_main(int(argv.size()), argv.data(), reader);
+  const std::string e = ::testing::internal::GetCapturedStderr();
+  if (err) *err = e;
+  return rc;
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(RenderCli, BagIsRefusedWithoutRos) {
+  const fs::path out = fresh_dir("noros");
+  std::string err;
+  EXPECT_EQ(run({"--bag", "cast.bag", "--out", out.string()}, nullptr, &err), 2);
+  EXPECT_NE(err.find("built without ROS"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RenderCli, UsageErrorsNameTheProblem) {
+  const BagStateReader never = [](const std::string&, double) -> FibreState {
+    ADD_FAILURE() << "reader called on a usage error";
+    return {};
+  };
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--out", "d"}, "give one input"},
+      {{"a.h5", "--bag", "b.bag", "--out", "d"}, "give one input"},
+      {{"a.h5"}, "--out DIR is required"},
+      {{"--bag", "b.bag", "--out", "d", "--snapshot", "2"}, "with --bag use --time"},
+      {{"a.h5", "--out", "d", "--time", "0.1"}, "with a cast file use --snapshot"},
+      {{"a.h5", "--out", "d", "--size", "12px"}, "bad value for --size"},
+      {{"a.h5", "--out", "d", "--snapshot", "1.5"}, "--snapshot needs an integer"},
+      {{"a.h5", "--out"}, "--out needs a value"},
+      {{"a.h5", "--out", "d", "--frobnicate"}, "unknown option --frobnicate"},
+  };
+  for (const auto& [args, message] : cases) {
+    std::string err;
+    EXPECT_EQ(run(args, never, &err), 2) << message;
+    EXPECT_NE(err.find(message), std::string::npos) << "stderr: " << err;
+  }
+}
+
+TEST(RenderCli, MissingCastFileFailsWithItsPath) {
+  std::string err;
+  EXPECT_EQ(run({"/nonexistent/cast.h5", "--out", fresh_dir("missing").string()}, nullptr, &err), 1);
+  EXPECT_NE(err.find("/nonexistent/cast.h5"), std::string::npos) << err;
+}
+
+TEST(RenderCli, EverySourceRendersTheSamePixels) {
+  const fs::path dir = fresh_dir("same");
+  const io::Scenario s = io::parse_scenario(kTinyScenario, "tiny.yaml");
+  Cast cast(s, io::to_yaml(s));
+  RunOptions opt;
+  opt.out_dir = (dir / "cast").string();
+  const RunResult r = run_cast(cast, opt);
+  ASSERT_EQ(r.images.size(), 3u);
+  ASSERT_GT(cast.world().fibres().size(), 0u);
+
+  const std::string h5 = (dir / "cast" / "cast.h5").string();
+  ASSERT_EQ(run({h5, "--out", (dir / "from_file").string()}, nullptr), 0);
+  std::string seen_path;
+  double seen_time = -2;
+  const BagStateReader from_file = [&](const std::string& path, double time_s) {
+    seen_path = path;
+    seen_time = time_s;
+    return read_cast_file_state(h5, -1);
+  };
+  ASSERT_EQ(run({"--bag", "x.bag", "--time", "0.25", "--out", (dir / "from_reader").string()}, from_file), 0);
+  EXPECT_EQ(seen_path, "x.bag");
+  EXPECT_EQ(seen_time, 0.25);
+  for (const char* name : {"top.png", "side.png", "fibres.png"}) {
+    const std::string own = bytes(dir / "cast" / name);
+    ASSERT_FALSE(own.empty()) << name;
+    EXPECT_EQ(bytes(dir / "from_file" / name), own) << name;
+    EXPECT_EQ(bytes(dir / "from_reader" / name), own) << name;
+  }
+  // The final state, not a snapshot: the fibres of read_cast_file_state are the world's.
+  const FibreState st = read_cast_file_state(h5, -1);
+  EXPECT_NE(st.source.find(":/final"), std::string::npos) << st.source;
+  ASSERT_EQ(st.centroid_m.size(), cast.world().fibres().size());
+  for (size_t f = 0; f < st.centroid_m.size(); ++f) EXPECT_EQ(st.centroid_m[f], cast.world().fibres().position_m[f]);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sfrscc::apps

@@ -1,0 +1,372 @@
+// The launch-free scripts on a real master and real bags: cast.sh --record on the quick scenario
+// (its own private rosmaster), monitor.sh on that master, render.sh of the bag and of the cast
+// file, and Ctrl-C of cast.sh in the middle of a cast. The scripts run on this build tree as it
+// is (SFRSCC_NO_BUILD=1, SFRSCC_BUILD_DIR), one cast thread each. Every wait is bounded;
+// everything started here is stopped here, by PID or process group.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ros/master.h>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include "apps/render_cli.h"
+#include "io/cast_file.h"
+#include "render/image.h"
+#include "ros/bag_state.h"
+#include "sfrscc_dem/CastStatus.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace sfrscc;
+
+const std::string kScripts = std::string(SFRSCC_SOURCE_DIR) + "/launch_free_scripts/";
+const std::string kNs = "/sfrscc_dem_node";
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The environment of the scripts: this build tree as it is, no master of the caller's.
+std::vector<std::string> script_env(const fs::path& ros_home, const std::map<std::string, std::string>& extra) {
+  std::map<std::string, std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    const size_t eq = kv.find('=');
+    if (eq != std::string::npos) env[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  env.erase("ROS_MASTER_URI");
+  env.erase("ROS_NAMESPACE");
+  env["SFRSCC_BUILD_DIR"] = SFRSCC_BUILD_DIR;
+  env["SFRSCC_NO_BUILD"] = "1";
+  env["ROS_HOME"] = ros_home.string();
+  for (const auto& [k, v] : extra) env[k] = v;
+  std::vector<std::string> out;
+  for (const auto& [k, v] : env) out.push_back(k + "=" + v);
+  return out;
+}
+
+// Starts args with stdout and stderr to log, SIGINT/SIGTERM at their defaults, in a process
+// group of its own (pgid = pid, as a shell job would be).
+pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t def;
+  sigemptyset(&def);
+  sigaddset(&def, SIGINT);
+  sigaddset(&def, SIGTERM);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
+  std::vector<char*> argv, envp;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), envp.data());
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+// Waits up to timeout_s for pid; its wait status, or -1 while it still runs.
+int wait_for(pid_t pid, double timeout_s) {
+  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+  int st = 0;
+  do {
+    if (waitpid(pid, &st, WNOHANG) == pid) return st;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  } while (Clock::now() < until);
+  return -1;
+}
+
+bool wait_until(const std::function<bool()>& cond, double timeout_s) {
+  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < until) {
+    if (cond()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return cond();
+}
+
+bool process_gone(pid_t pid) { return kill(pid, 0) != 0 && errno == ESRCH; }
+bool group_gone(pid_t pgid) { return kill(-pgid, 0) != 0 && errno == ESRCH; }
+
+// A script run; on a failed test, the group is killed so that nothing outlives the test.
+struct Script {
+  pid_t pid = -1;
+  ~Script() {
+    if (pid > 0 && wait_for(pid, 0) < 0) {
+      kill(-pid, SIGKILL);
+      wait_for(pid, 5);
+    }
+  }
+  int run_to_end(double timeout_s) {
+    const int st = wait_for(pid, timeout_s);
+    if (st >= 0) pid = -1;
+    return st;
+  }
+};
+
+// Every "pid N" cast.sh logged: the processes it started.
+std::vector<pid_t> logged_pids(const std::string& log) {
+  std::vector<pid_t> pids;
+  const std::regex re("pid ([0-9]+)");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator(); ++it)
+    pids.push_back(pid_t(std::stol((*it)[1])));
+  return pids;
+}
+
+size_t message_count(const rosbag::Bag& bag, const std::string& topic) {
+  rosbag::View v(bag, rosbag::TopicQuery(topic));
+  return v.size();
+}
+
+struct ImageDiff {
+  bool same_size = false;
+  long pixels_differing = -1;
+  int max_channel_difference = -1;
+};
+
+ImageDiff compare_png(const fs::path& a, const fs::path& b) {
+  const render::Image ia = render::read_png(a), ib = render::read_png(b);
+  ImageDiff d;
+  d.same_size = ia.width == ib.width && ia.height == ib.height && ia.rgba.size() == ib.rgba.size();
+  if (!d.same_size) return d;
+  d.pixels_differing = 0;
+  d.max_channel_difference = 0;
+  for (size_t p = 0; p + 3 < ia.rgba.size(); p += 4) {
+    int m = 0;
+    for (size_t k = 0; k < 4; ++k) m = std::max(m, std::abs(int(ia.rgba[p + k]) - int(ib.rgba[p + k])));
+    if (m > 0) ++d.pixels_differing;
+    d.max_channel_difference = std::max(d.max_channel_difference, m);
+  }
+  return d;
+}
+
+class ScriptsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() / ("sfrscc_scripts_test_" + std::to_string(getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_ / "ros_home");
+    setenv("ROS_HOME", (tmp_ / "ros_home").c_str(), 1);
+  }
+  void TearDown() override {
+    if (ros::isInitialized() && ros::isStarted()) ros::shutdown();
+    if (!HasFailure()) {
+      std::error_code ec;
+      fs::remove_all(tmp_, ec);
+    }
+  }
+  std::vector<std::string> env(const std::map<std::string, std::string>& extra = {}) const {
+    return script_env(tmp_ / "ros_home", extra);
+  }
+  pid_t cast_sh(const fs::path& out, const fs::path& log) const {
+    return spawn({"/bin/bash", kScripts + "cast.sh", "quick", "--record", "--out", out.string(), "--threads", "1"}, env(), log);
+  }
+  // Waits for cast.sh's node to be under way (its first log line, and the cast file it creates
+  // once the cast starts); false if it never came.
+  static bool node_started(const fs::path& log, const fs::path& out, double timeout_s) {
+    return wait_until([&] {
+      return read_text(log).find("sfrscc_dem_node: scenario") != std::string::npos && fs::exists(out / "cast.h5");
+    }, timeout_s);
+  }
+  void interrupt(bool whole_group);
+
+  fs::path tmp_;
+};
+
+// (a) cast.sh --record: exit 0, a bag with messages on every topic the node advertised on the
+// master, monitor.sh ending on "done", and render.sh of the bag writing the same pixels as
+// render.sh of the cast file (tolerance: none; the messages carry the cast file's float64 values).
+TEST_F(ScriptsTest, RecordedCastHasEveryTopicAndRendersLikeTheCastFile) {
+  const fs::path out = tmp_ / "out", log = tmp_ / "cast.log";
+  const auto t0 = Clock::now();
+  Script cast{cast_sh(out, log)};
+  ASSERT_GT(cast.pid, 0);
+  std::smatch m;
+  std::string uri;
+  ASSERT_TRUE(wait_until([&] {
+    const std::string text = read_text(log);
+    if (std::regex_search(text, m, std::regex("private master (http://127\\.0\\.0\\.1:[0-9]+)"))) uri = m[1];
+    return !uri.empty();
+  }, 30)) << "cast.sh did not start its master:\n" << read_text(log);
+
+  // The node's topics as the master knows them, gathered while the cast runs.
+  ros::M_string remap{{"__master", uri}};
+  ros::init(remap, "sfrscc_scripts_test", ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
+  Script monitor{spawn({"/bin/bash", kScripts + "monitor.sh"}, env({{"ROS_MASTER_URI", uri}}), tmp_ / "monitor.log")};
+  ASSERT_GT(monitor.pid, 0);
+  std::set<std::string> advertised;
+  int st = -1;
+  const auto until = Clock::now() + std::chrono::seconds(120);
+  while (st < 0 && Clock::now() < until) {
+    ros::master::V_TopicInfo topics;
+    if (ros::master::getTopics(topics))
+      for (const auto& t : topics)
+        if (t.name.rfind(kNs + "/", 0) == 0 || t.name == "/clock") advertised.insert(t.name);
+    st = cast.run_to_end(0.5);
+  }
+  ASSERT_GE(st, 0) << "cast.sh still running after 120 s";
+  const double cast_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const std::string cast_log = read_text(log);
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "cast.sh status " << st << ":\n" << cast_log;
+  for (const char* what : {"HDF5 cast file: ", "bag:            ", "image:          "})
+    EXPECT_NE(cast_log.find(what + (out).string()), std::string::npos) << "cast.sh did not print " << what;
+  for (const pid_t p : logged_pids(cast_log)) EXPECT_TRUE(process_gone(p)) << "pid " << p << " outlived cast.sh";
+
+  // monitor.sh ends by itself on "done", its last line the end of the cast.
+  const int mst = monitor.run_to_end(20);
+  ASSERT_GE(mst, 0) << "monitor.sh did not end after the cast";
+  EXPECT_TRUE(WIFEXITED(mst) && WEXITSTATUS(mst) == 0) << "monitor.sh status " << mst;
+  std::string last;
+  {
+    std::stringstream lines(read_text(tmp_ / "monitor.log"));
+    std::string line;
+    while (std::getline(lines, line, '\r'))
+      if (line.find(" step ") != std::string::npos) last = line;
+  }
+  EXPECT_EQ(last.rfind("done", 0), 0u) << "last monitor line: " << last;
+  EXPECT_NE(last.find("poured 100.0 %"), std::string::npos) << last;
+  EXPECT_NE(last.find("fibres    20"), std::string::npos) << last;
+
+  // The bag: closed, and every topic the node advertised holds messages.
+  ASSERT_TRUE(fs::exists(out / "cast.bag"));
+  EXPECT_FALSE(fs::exists(out / "cast.bag.active"));
+  EXPECT_GE(advertised.size(), 11u) << "the node's topics were not seen on the master";
+  EXPECT_TRUE(advertised.count(kNs + "/fibres/poses") && advertised.count(kNs + "/scenario"));
+  {
+    rosbag::Bag bag(out.string() + "/cast.bag", rosbag::bagmode::Read);
+    for (const auto& t : advertised) EXPECT_GT(message_count(bag, t), 0u) << t << " not in the bag";
+    std::string phase;
+    for (const rosbag::MessageInstance& mi : rosbag::View(bag, rosbag::TopicQuery(kNs + "/status")))
+      if (const auto s = mi.instantiate<sfrscc_dem::CastStatus>()) phase = s->phase;
+    EXPECT_EQ(phase, "done");
+  }
+
+  // The bag's last fibre poses are the cast file's final state, value for value.
+  const apps::FibreState from_bag = ros_io::read_bag_state((out / "cast.bag").string(), -1);
+  const apps::FibreState from_h5 = apps::read_cast_file_state((out / "cast.h5").string(), -1);
+  EXPECT_EQ(from_bag.scenario_yaml, from_h5.scenario_yaml);
+  EXPECT_NEAR(from_bag.time_s, from_h5.time_s, 1e-9);  // header stamps have 1 ns resolution
+  ASSERT_EQ(from_bag.centroid_m.size(), from_h5.centroid_m.size());
+  ASSERT_GT(from_h5.centroid_m.size(), 0u);
+  for (size_t f = 0; f < from_h5.centroid_m.size(); ++f) {
+    EXPECT_EQ(from_bag.centroid_m[f], from_h5.centroid_m[f]) << "fibre " << f;
+    EXPECT_EQ(from_bag.orientation[f].coeffs(), from_h5.orientation[f].coeffs()) << "fibre " << f;
+  }
+
+  // render.sh of both: the same pixels, and the same as the node's own final images.
+  const fs::path bag_images = tmp_ / "bag_images", h5_images = tmp_ / "h5_images";
+  const auto r0 = Clock::now();
+  for (const auto& [input, dir] : {std::pair{out / "cast.bag", bag_images}, std::pair{out / "cast.h5", h5_images}}) {
+    Script render{spawn({"/bin/bash", kScripts + "render.sh", input.string(), "--out", dir.string()}, env(),
+                        dir.string() + ".log")};
+    const int rst = render.run_to_end(60);
+    ASSERT_TRUE(rst >= 0 && WIFEXITED(rst) && WEXITSTATUS(rst) == 0)
+        << "render.sh " << input << " status " << rst << ":\n" << read_text(dir.string() + ".log");
+  }
+  const double render_s = std::chrono::duration<double>(Clock::now() - r0).count();
+  for (const char* name : {"top.png", "side.png", "fibres.png"}) {
+    const ImageDiff d = compare_png(bag_images / name, h5_images / name);
+    ASSERT_TRUE(d.same_size) << name;
+    EXPECT_EQ(d.pixels_differing, 0) << name << ": max channel difference " << d.max_channel_difference;
+    const ImageDiff n = compare_png(out / name, h5_images / name);
+    ASSERT_TRUE(n.same_size) << name;
+    EXPECT_EQ(n.pixels_differing, 0) << name << " (the node's own) : max channel difference " << n.max_channel_difference;
+    std::cout << name << ": bag vs cast file " << d.pixels_differing << " pixels differ (max " << d.max_channel_difference
+              << "), node vs cast file " << n.pixels_differing << "\n";
+  }
+  std::cout << "cast.sh --record " << cast_s << " s, two render.sh " << render_s << " s, " << advertised.size()
+            << " topics; monitor: " << last << "\n";
+}
+
+// (b) Ctrl-C of cast.sh mid-cast: exit 130 soon, a closed and indexed bag, a readable cast file
+// with its restart state (and no final state: the cast was cut), no process left behind.
+void ScriptsTest::interrupt(bool whole_group) {
+  const fs::path out = tmp_ / "out", log = tmp_ / "cast.log";
+  Script cast{cast_sh(out, log)};
+  ASSERT_GT(cast.pid, 0);
+  ASSERT_TRUE(node_started(log, out, 30)) << read_text(log);
+  // The quick cast takes 6 to 10 s on one thread: 2 s in, it is pouring.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const pid_t pgid = cast.pid;
+  const auto t0 = Clock::now();
+  ASSERT_EQ(kill(whole_group ? -pgid : cast.pid, SIGINT), 0);
+  const int st = cast.run_to_end(40);
+  const double stop_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const std::string cast_log = read_text(log);
+  ASSERT_GE(st, 0) << "cast.sh still running 40 s after SIGINT:\n" << cast_log;
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 130) << "cast.sh status " << st << ":\n" << cast_log;
+  // Nothing left: neither in cast.sh's process group nor any process it logged.
+  EXPECT_TRUE(group_gone(pgid)) << "processes left in cast.sh's process group";
+  if (!group_gone(pgid)) kill(-pgid, SIGKILL);  // a failed test leaves nothing running either
+  const std::vector<pid_t> pids = logged_pids(cast_log);
+  EXPECT_GE(pids.size(), 3u) << "cast.sh did not log master, recorder and node PIDs:\n" << cast_log;
+  for (const pid_t p : pids) EXPECT_TRUE(process_gone(p)) << "pid " << p << " outlived cast.sh";
+
+  ASSERT_TRUE(fs::exists(out / "cast.bag")) << cast_log;
+  EXPECT_FALSE(fs::exists(out / "cast.bag.active"));
+  {
+    rosbag::Bag bag;
+    ASSERT_NO_THROW(bag.open(out.string() + "/cast.bag", rosbag::bagmode::Read)) << "bag not closed/indexed";
+    EXPECT_GT(message_count(bag, kNs + "/fibres/poses"), 0u);
+    EXPECT_GT(message_count(bag, kNs + "/scenario"), 0u);
+    std::string phase;
+    for (const rosbag::MessageInstance& mi : rosbag::View(bag, rosbag::TopicQuery(kNs + "/status")))
+      if (const auto s = mi.instantiate<sfrscc_dem::CastStatus>()) phase = s->phase;
+    // cast.sh stops the node before the recorder; a Ctrl-C reaches the recorder directly too.
+    if (!whole_group) {
+      EXPECT_EQ(phase, "done");
+    }
+    EXPECT_FALSE(phase.empty());
+  }
+  io::CastFileReader reader((out / "cast.h5").string());
+  EXPECT_GE(reader.snapshot_count(), 1u);
+  EXPECT_TRUE(reader.has_restart());
+  EXPECT_FALSE(reader.has_final()) << "the cast ended before it could be interrupted";
+  std::cout << (whole_group ? "process group" : "cast.sh alone") << ": stopped in " << stop_s << " s, "
+            << reader.snapshot_count() << " snapshots, " << pids.size() << " processes logged\n";
+}
+
+TEST_F(ScriptsTest, SigintToCastShLeavesClosedFilesAndNoProcess) { interrupt(false); }
+
+// As a terminal's Ctrl-C: SIGINT to every process of the job at once.
+TEST_F(ScriptsTest, CtrlCOfTheWholeJobLeavesClosedFilesAndNoProcess) { interrupt(true); }
+
+}  // namespace
