@@ -43,7 +43,7 @@ node_exe="$SFRSCC_BUILD/devel/lib/sfrscc_dem/sfrscc_dem_node"
 # Every process this script starts, stopped in cleanup in this order: the node first (it
 # publishes its last frame and "done"), then the monitor and the recorder (SIGINT closes the
 # bag: the index is written and cast.bag.active renamed), the master last.
-master_pid="" node_pid="" rec_pid="" monitor_pid="" ros_home=""
+master_pid="" node_pid="" rec_pid="" monitor_pid="" ros_home="" cast_started=0 printed=0
 stop_pid() {  # stop_pid PID SIGNAL WAIT_S: the signal, then SIGKILL after WAIT_S; reaped
   local pid="$1" sig="$2" wait_s="$3"
   [[ -n "$pid" ]] || return 0
@@ -64,7 +64,23 @@ cleanup() {
   stop_pid "$rec_pid" INT 10
   stop_pid "$master_pid" TERM 5
   [[ -n "$ros_home" ]] && rm -rf "$ros_home"
+  if [[ $cast_started -eq 1 && $printed -eq 0 ]]; then print_outputs "$rc"; fi
   exit "$rc"
+}
+print_outputs() {  # print_outputs EXIT_STATUS
+  printed=1
+  echo "HDF5 cast file: $out/cast.h5"
+  if [[ -f "$out/cast.xdmf" ]]; then echo "ParaView:       $out/cast.xdmf"; fi
+  local im
+  for im in top side fibres; do
+    if [[ -f "$out/$im.png" ]]; then echo "image:          $out/$im.png"; fi
+  done
+  if [[ $record -eq 1 && -f "$out/cast.bag" ]]; then
+    echo "bag:            $out/cast.bag (images from it: launch_free_scripts/render.sh $out/cast.bag)"
+  fi
+  if [[ ($1 -eq 130 || $1 -eq 143) && -f "$out/cast.h5" ]]; then
+    echo "interrupted; continue without ROS: $SFRSCC_BUILD/devel/lib/sfrscc_dem/sfrscc_cast --restart $out/cast.h5"
+  fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT
@@ -110,11 +126,13 @@ if [[ -n "$threads" ]]; then node_args+=(_threads:="$threads"); fi
 # Line-buffered: the node's log reaches a file as it happens, not at exit.
 stdbuf -oL "$node_exe" "${node_args[@]}" &
 node_pid=$!
+cast_started=1
 sfrscc_log "sfrscc_dem_node pid $node_pid; progress: ROS_MASTER_URI=$ROS_MASTER_URI launch_free_scripts/monitor.sh"
 # On a terminal, the progress line is shown here too.
 if [[ -t 2 ]]; then
   bash "$SFRSCC_SRC/launch_free_scripts/monitor.sh" >&2 &
   monitor_pid=$!
+  sfrscc_log "monitor.sh pid $monitor_pid"
 fi
 node_rc=0
 wait "$node_pid" || node_rc=$?
@@ -125,12 +143,5 @@ if [[ $record -eq 1 ]]; then
   stop_pid "$rec_pid" INT 10; rec_pid=""
 fi
 
-echo "HDF5 cast file: $out/cast.h5"
-if [[ -f "$out/cast.xdmf" ]]; then echo "ParaView:       $out/cast.xdmf"; fi
-for im in top side fibres; do
-  if [[ -f "$out/$im.png" ]]; then echo "image:          $out/$im.png"; fi
-done
-if [[ $record -eq 1 ]]; then
-  echo "bag:            $out/cast.bag (images from it: launch_free_scripts/render.sh $out/cast.bag)"
-fi
+print_outputs "$node_rc"
 exit "$node_rc"

@@ -11,7 +11,15 @@ export ROS_IP="${ROS_IP:-127.0.0.1}"
 ros_home="$(mktemp -d "${TMPDIR:-/tmp}/sfrscc_monitor.XXXXXX")"
 export ROS_HOME="$ros_home"
 echo_pid=""
-cleanup() { trap - EXIT INT TERM; [[ -n "$echo_pid" ]] && kill -TERM "$echo_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$ros_home"; printf '\n'; }
+cleanup() {
+  local rc=$?
+  trap - EXIT INT TERM
+  [[ -n "$echo_pid" ]] && kill -TERM "$echo_pid" 2>/dev/null
+  wait 2>/dev/null
+  rm -rf "$ros_home"
+  [[ $rc -eq 0 ]] || printf '\n'  # ends a progress line cut short ("done" ends its own)
+  exit "$rc"
+}
 trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
@@ -31,5 +39,5 @@ if [[ "$(awk -W version 2>&1 || true)" == *mawk* ]]; then awk_cmd+=(-W interacti
       v("phase"), v("sim_time_s"), v("step"), 100 * v("poured_fraction"), v("kinetic_energy_J"), v("max_speed_m_per_s"),
       v("contact_count"), v("fibre_count"), v("real_time_factor"), v("eta_s")
     fflush()
-    if (v("phase") == "done") exit 0
+    if (v("phase") == "done") { printf "\n"; exit 0 }
   }' <"$fifo"
