@@ -84,7 +84,7 @@ double number_of(const std::string& option, const std::string& text) {
 }
 long integer_of(const std::string& option, const std::string& text) {
   const double v = number_of(option, text);
-  if (v != std::floor(v)) throw std::invalid_argument(option + " needs an integer, got '" + text + "'");
+  if (v != std::floor(v) || std::abs(v) > 1e9) throw std::invalid_argument(option + " needs an integer, got '" + text + "'");
   return long(v);
 }
 

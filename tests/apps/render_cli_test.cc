@@ -10,28 +10,14 @@
 
 #include "apps/cast.h"
 #include "apps/render_cli.h"
+#include "tiny_scenario.h"
 
 namespace sfrscc::apps {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A 40 mm mould and six short fibres (as in cast_test), 64 px images.
-const char* kTinyScenario = R"(
-name: tiny
-seed: 3
-mix: {cement_kg_per_m3: 425, sand_0_5_kg_per_m3: 1325, sand_5_10_kg_per_m3: 150, gravel_10_20_kg_per_m3: 250,
-      water_kg_per_m3: 200, superplasticizer_kg_per_m3: 4.5, activator_kg_per_m3: 5.85, fibres_kg_per_m3: 60}
-gradation:
-  fractions:
-    - {name: sand, d_min_mm: 5, d_max_mm: 10, mix_component: sand_5_10, density_kg_per_m3: 2650, distribution: mass_uniform}
-  paste_layer_mm: 3.0
-fibre: {shape: straight, length_mm: 20, diameter_mm: 0.75, spheres: 43, count: 6}
-formwork: {size_mm: [40, 40, 40], open_top: true}
-inlet: {centre_mm: [20, 20], height_mm: 60, radius_mm: 12, flow_rate_l_per_s: 0.4}
-time: {dt_s: auto, max_time_s: 0.25, settle_kinetic_energy_J: 2.0e-6, settle_hold_s: 0.02}
-output: {snapshot_period_s: 0.05, images: true, image_size_px: 64, grid: [2, 2, 2], xdmf: false}
-)";
+using test_scenes::kTinyScenario;
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sfrscc_render_cli_test_" + name + "_" + std::to_string(getpid()));
@@ -96,7 +82,9 @@ TEST(RenderCli, MissingCastFileFailsWithItsPath) {
 
 TEST(RenderCli, EverySourceRendersTheSamePixels) {
   const fs::path dir = fresh_dir("same");
-  const io::Scenario s = io::parse_scenario(kTinyScenario, "tiny.yaml");
+  io::Scenario s = io::parse_scenario(kTinyScenario, "tiny.yaml");
+  s.output.images = true;  // small ones, fast to write and compare
+  s.output.image_size_px = 64;
   Cast cast(s, io::to_yaml(s));
   RunOptions opt;
   opt.out_dir = (dir / "cast").string();

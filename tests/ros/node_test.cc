@@ -27,15 +27,17 @@
 #include <sensor_msgs/Image.h>
 #include <std_srvs/Trigger.h>
 
+#include "process.h"
 #include "sfrscc_dem/CastStatus.h"
 #include "sfrscc_dem/OrientationField.h"
-
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using sfrscc::ros_tests::spawn;
+using sfrscc::ros_tests::wait_for;
+using sfrscc::ros_tests::wait_until;
 
 int free_port() {
   const int s = socket(AF_INET, SOCK_STREAM, 0);
@@ -50,40 +52,6 @@ int free_port() {
   return ntohs(a.sin_port);
 }
 
-pid_t spawn(const std::vector<std::string>& args) {
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t def;
-  sigemptyset(&def);
-  sigaddset(&def, SIGINT);
-  sigaddset(&def, SIGTERM);
-  posix_spawnattr_setsigdefault(&attr, &def);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
-  posix_spawnattr_destroy(&attr);
-  return rc == 0 ? pid : -1;
-}
-
-// Waits up to timeout_s for pid; returns its wait status or -1 if it is still running.
-int wait_for(pid_t pid, double timeout_s) {
-  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
-  int st = 0;
-  while (Clock::now() < until) {
-    const pid_t r = waitpid(pid, &st, WNOHANG);
-    if (r == pid) return st;
-    if (r < 0) return 0;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return -1;
-}
-
 void stop(pid_t& pid, int sig) {
   if (pid <= 0) return;
   kill(pid, sig);
@@ -92,15 +60,6 @@ void stop(pid_t& pid, int sig) {
     wait_for(pid, 5);
   }
   pid = -1;
-}
-
-bool wait_until(const std::function<bool()>& cond, double timeout_s) {
-  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < until) {
-    if (cond()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return cond();
 }
 
 struct Seen {

@@ -3,9 +3,7 @@
 // file, and Ctrl-C of cast.sh in the middle of a cast. The scripts run on this build tree as it
 // is (SFRSCC_NO_BUILD=1, SFRSCC_BUILD_DIR), one cast thread each. Every wait is bounded;
 // everything started here is stopped here, by PID or process group.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,11 +29,10 @@
 
 #include "apps/render_cli.h"
 #include "io/cast_file.h"
+#include "process.h"
 #include "render/image.h"
 #include "ros/bag_state.h"
 #include "sfrscc_dem/CastStatus.h"
-
-extern char** environ;
 
 namespace {
 
@@ -72,56 +69,16 @@ std::vector<std::string> script_env(const fs::path& ros_home, const std::map<std
   return out;
 }
 
-// Starts args with stdout and stderr to log, SIGINT/SIGTERM at their defaults, in a process
-// group of its own (pgid = pid, as a shell job would be).
+// Starts args with stdout and stderr to log, in a process group of its own (as a shell job).
 pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t def;
-  sigemptyset(&def);
-  sigaddset(&def, SIGINT);
-  sigaddset(&def, SIGTERM);
-  posix_spawnattr_setsigdefault(&attr, &def);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
-  std::vector<char*> argv, envp;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
-  envp.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), envp.data());
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
+  ros_tests::SpawnOptions o;
+  o.env = &env;
+  o.log = log.string();
+  o.own_process_group = true;
+  return ros_tests::spawn(args, o);
 }
-
-// Waits up to timeout_s for pid; its wait status, or -1 while it still runs.
-int wait_for(pid_t pid, double timeout_s) {
-  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
-  int st = 0;
-  do {
-    if (waitpid(pid, &st, WNOHANG) == pid) return st;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  } while (Clock::now() < until);
-  return -1;
-}
-
-bool wait_until(const std::function<bool()>& cond, double timeout_s) {
-  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < until) {
-    if (cond()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return cond();
-}
+using ros_tests::wait_for;
+using ros_tests::wait_until;
 
 bool process_gone(pid_t pid) { return kill(pid, 0) != 0 && errno == ESRCH; }
 bool group_gone(pid_t pgid) { return kill(-pgid, 0) != 0 && errno == ESRCH; }
