@@ -108,6 +108,18 @@ std::vector<pid_t> logged_pids(const std::string& log) {
   return pids;
 }
 
+// The topics published on the master of this process, asked once: ros::master::getTopics would
+// wait for a master that has gone away (cast.sh stops its own at the end).
+std::vector<std::string> published_topics() {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = "";
+  std::vector<std::string> topics;
+  if (!ros::master::execute("getPublishedTopics", args, result, payload, false)) return topics;
+  for (int i = 0; i < payload.size(); ++i) topics.push_back(std::string(payload[i][0]));
+  return topics;
+}
+
 size_t message_count(const rosbag::Bag& bag, const std::string& topic) {
   rosbag::View v(bag, rosbag::TopicQuery(topic));
   return v.size();
@@ -193,10 +205,10 @@ TEST_F(ScriptsTest, RecordedCastHasEveryTopicAndRendersLikeTheCastFile) {
   int st = -1;
   const auto until = Clock::now() + std::chrono::seconds(120);
   while (st < 0 && Clock::now() < until) {
-    ros::master::V_TopicInfo topics;
-    if (ros::master::getTopics(topics))
-      for (const auto& t : topics)
-        if (t.name.rfind(kNs + "/", 0) == 0 || t.name == "/clock") advertised.insert(t.name);
+    // Until cast.sh prints its outputs: it stops the master right after.
+    if (read_text(log).find("HDF5 cast file: ") == std::string::npos)
+      for (const auto& t : published_topics())
+        if (t.rfind(kNs + "/", 0) == 0 || t == "/clock") advertised.insert(t);
     st = cast.run_to_end(0.5);
   }
   ASSERT_GE(st, 0) << "cast.sh still running after 120 s";
