@@ -11,3 +11,8 @@ sfrscc_add_gtest(slump_test
   SOURCES slump_test.cc
   LIBS sfrscc_cast_lib
   LABELS apps)
+
+sfrscc_add_gtest(render_cli_test
+  SOURCES render_cli_test.cc
+  LIBS sfrscc_cast_lib
+  LABELS apps)
