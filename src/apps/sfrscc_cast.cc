@@ -66,22 +66,30 @@ int main(int argc, char** argv) {
               << cast.fibre_count_total() << " fibres, dt " << cast.time_step_s() << " s, " << omp_get_max_threads()
               << " threads\n";
     const bool tty = isatty(STDOUT_FILENO);
-    const auto t_start = std::chrono::steady_clock::now();
-    const double t_sim0 = 0;
+    // Rates are measured from the first progress report of this run (after a --restart too:
+    // the clock and the step count then start where the interrupted cast stopped).
+    auto t_start = std::chrono::steady_clock::now();
+    double t_sim0 = -1;
+    int64_t step0 = 0;
     apps::RunOptions opt;
     opt.out_dir = out_dir;
     opt.resume = !restart_path.empty();
     opt.progress_period_s = tty ? 0.25 : 5.0;
     opt.on_progress = [&](const apps::Cast& c) {
       const apps::CastProgress p = c.progress();
+      if (t_sim0 < 0) {
+        t_sim0 = p.time_s;
+        step0 = p.step;
+        t_start = std::chrono::steady_clock::now();
+      }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
       const double rate = wall > 0 ? (p.time_s - t_sim0) / wall : 0;  // sim s per wall s
       const double eta = rate > 0 ? (c.end_time_s() - p.time_s) / rate : -1;
       char line[256];
       std::snprintf(line, sizeof line,
-                    "%-8s t=%6.3f s poured %5.1f %%  KE %.2e J  %zu el %zu fib  %zu contacts/%zu pairs  %zu rebuilds  %.0f steps/s  ETA<=%.0f s",
+                    "%-8s t=%6.3f s poured %5.1f %%  KE %.2e J  %zu el %zu fib  %zu contacts/%zu pairs  %zu rebuilds  %.0f steps/s  ETA %.0f s (to t_max)",
                     apps::phase_name(p.phase), p.time_s, 100 * p.poured_fraction, p.kinetic_energy_J, p.elements, p.fibres,
-                    p.contacts, p.pairs, p.rebuilds, wall > 0 ? (p.step) / wall : 0.0, eta);
+                    p.contacts, p.pairs, p.rebuilds, wall > 0 ? double(p.step - step0) / wall : 0.0, eta);
       if (tty) std::printf("\r\033[K%s", line);
       else std::printf("%s\n", line);
       std::fflush(stdout);
