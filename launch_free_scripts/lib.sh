@@ -9,7 +9,11 @@ SFRSCC_BUILD="${SFRSCC_BUILD_DIR:-$SFRSCC_SRC/_build}"
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
 export ROS_LANG_DISABLE="genlisp"
 export MESA_SHADER_CACHE_DISABLE=true
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
+# OpenMP threads between parallel regions: spin briefly, then sleep. libgomp's default spin
+# (300,000 iterations) collapses the engine 4-10x when the 2 cores are shared; passive waiting
+# never collapses but costs a futex wake-up per region (B1a, 2 threads, quiet machine: 6.7 s
+# passive, 4.8 s active, 4.9 s with 20,000 spins).
+if [ -z "${OMP_WAIT_POLICY:-}" ]; then export GOMP_SPINCOUNT="${GOMP_SPINCOUNT:-20000}"; fi
 
 sfrscc_log() { printf '[sfrscc] %s\n' "$*" >&2; }
 

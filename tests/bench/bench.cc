@@ -72,7 +72,24 @@ struct Options {
   bool csv = false;
   long sample_every = 1;    // stats().contacts is a copy of a counter: sampling every step is free
   long thermo_every = 0;    // > 0: print KE / contacts / mean height every N steps (untimed)
+  // Verlet skin: the case's own fixed skin unless given (WorldConfig::skin_m / skin_max_m:
+  // skin_max_mm > skin_mm gives per-body skins from each body's speed).
+  double skin_mm = -1, skin_max_mm = -1;
 };
+
+double parse_double(const std::string& flag, const char* text, double min_value);
+
+// The skin options applied to a case's configuration (before its world is made).
+void apply_skin(const Options& o, WorldConfig& cfg) {
+  if (o.skin_mm > 0) cfg.skin_m = 1e-3 * o.skin_mm;
+  if (o.skin_max_mm > 0) cfg.skin_max_m = 1e-3 * o.skin_max_mm;
+}
+std::string skin_note(const WorldConfig& cfg) {
+  std::ostringstream s;
+  s << "skin=" << cfg.skin_m << " m";
+  if (cfg.skin_max_m > cfg.skin_m) s << " per body up to " << cfg.skin_max_m << " m";
+  return s.str();
+}
 
 // A case ready to step: the world, how long to run, and what to measure.
 struct Case {
@@ -107,7 +124,8 @@ struct Result {
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "sfrscc_bench: " << why << "\n"
             << "usage: sfrscc_bench --case b1a|b1b|b2|settling|c1fibres|all[,...] [--threads N] [--steps N]\n"
-            << "                    [--data-dir DIR] [--csv] [--sample-every N] [--thermo N]\n";
+            << "                    [--data-dir DIR] [--csv] [--sample-every N] [--thermo N]\n"
+            << "                    [--skin MM] [--skin-max MM]   (Verlet skin; per body up to --skin-max)\n";
   std::exit(2);
 }
 
@@ -116,6 +134,14 @@ long parse_long(const std::string& flag, const char* text, long min_value) {
   const long v = std::strtol(text, &end, 10);
   if (end == text || *end != '\0' || v < min_value)
     usage(flag + " wants an integer >= " + std::to_string(min_value) + ", got '" + text + "'");
+  return v;
+}
+
+double parse_double(const std::string& flag, const char* text, double min_value) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v > min_value))
+    usage(flag + " wants a number > " + std::to_string(min_value) + ", got '" + text + "'");
   return v;
 }
 
@@ -140,6 +166,8 @@ Options parse(int argc, char** argv) {
     else if (a == "--csv") o.csv = true;
     else if (a == "--sample-every") o.sample_every = parse_long(a, value(), 1);
     else if (a == "--thermo") o.thermo_every = parse_long(a, value(), 1);
+    else if (a == "--skin") o.skin_mm = parse_double(a, value(), 0.0);
+    else if (a == "--skin-max") o.skin_max_mm = parse_double(a, value(), 0.0);
     else if (a == "--help" || a == "-h") usage("help");
     else usage("unknown option '" + a + "'");
   }
@@ -206,6 +234,7 @@ Case make_b1(const Options& o, bool big) {
   std::copy(c, c + 5, cfg.hooke.c_n_N_s_per_m);
   Case k;
   k.name = name;
+  apply_skin(o, cfg);
   k.world = std::make_unique<World>(cfg);
   World& w = *k.world;
   w.set_walls(sfrscc::core::closed_box_walls(Vec3::Constant(kBox_m)));
@@ -216,7 +245,7 @@ Case make_b1(const Options& o, bool big) {
   k.steps = 20000;
   std::ostringstream note;
   note << rows.size() << " spheres d=" << d_m << " m, dt=" << dt_s << " s (engine limit " << w.stable_time_step_s()
-       << " s), skin=" << skin_m << " m";
+       << " s), " << skin_note(k.world->config());
   k.note = note.str();
   return k;
 }
@@ -272,6 +301,7 @@ Case make_b2(const Options& o) {
 
   Case k;
   k.name = "b2";
+  apply_skin(o, cfg);
   k.world = std::make_unique<World>(cfg);
   World& w = *k.world;
   w.set_walls(sfrscc::core::closed_box_walls(Vec3::Constant(kBox_m)));
@@ -289,7 +319,7 @@ Case make_b2(const Options& o) {
   k.member_mass_kg = m_member_kg;
   std::ostringstream note;
   note << "300 spheres + 500 fibres x 131, dt=1e-05 s (engine limit " << w.stable_time_step_s()
-       << " s with dt_safety " << cfg.dt_safety << "), skin=" << cfg.skin_m << " m, fibre m_eff_min=" << g.min_effective_mass_kg << " kg";
+       << " s with dt_safety " << cfg.dt_safety << "), " << skin_note(cfg) << ", fibre m_eff_min=" << g.min_effective_mass_kg << " kg";
   k.note = note.str();
   return k;
 }
@@ -311,13 +341,14 @@ PlacedElements place_c1_elements(const MixDesign& mix, Rng& rng) {
 }
 
 // settling / c1fibres: the engine's SFRSCC laws (ContactModel::kSfrscc defaults) in the open mould.
-Case make_sfrscc(bool with_fibres) {
+Case make_sfrscc(const Options& o, bool with_fibres) {
   const MixDesign mix;  // C1
   Rng rng(1);
   const PlacedElements el = place_c1_elements(mix, rng);
   WorldConfig cfg;  // kSfrscc, default parameters, skin and chunking
   Case k;
   k.name = with_fibres ? "c1fibres" : "settling";
+  apply_skin(o, cfg);
   k.world = std::make_unique<World>(cfg);
   World& w = *k.world;
   w.set_walls(sfrscc::core::open_box_walls(Vec3::Constant(kMould_m)));
@@ -339,7 +370,7 @@ Case make_sfrscc(bool with_fibres) {
   }
   w.set_time_step(w.stable_time_step_s());
   k.steps = with_fibres ? 5000 : 20000;
-  note << ", dt=" << w.time_step_s() << " s (stable limit), skin=" << cfg.skin_m << " m";
+  note << ", dt=" << w.time_step_s() << " s (stable limit), " << skin_note(cfg);
   k.note = note.str();
   return k;
 }
@@ -479,7 +510,7 @@ int main(int argc, char** argv) {
       Case k = name == "b1a" ? make_b1(o, false)
                : name == "b1b" ? make_b1(o, true)
                : name == "b2"  ? make_b2(o)
-                               : make_sfrscc(name == "c1fibres");
+                               : make_sfrscc(o, name == "c1fibres");
       if (!o.csv) std::printf("# %s: %s\n", k.name.c_str(), k.note.c_str());
       std::fflush(stdout);
       const Result r = run(k, o);
