@@ -4,12 +4,6 @@
 # Coussot sweep (contact laws derived from tau0 = 15, 35, 80 Pa through the scenario's
 # physical-input path), one run after the other, and prints a table.
 # usage: launch_free_scripts/slump.sh [--out DIR] [--threads N] [--only reference|sweep] [--tau0 "15 35 80"]
-#                                    [--love-weber]
-# --love-weber: diagnostic sweep (README "Slump flow"): the tangential slider bond_s of the
-#   element-element and element-plate laws ALSO follows tau0 by the Love-Weber estimate of
-#   model.md §2, F_y = tau0 D^2 / (0.405 phi Z) (D = 13.84 mm, the mean element diameter of the
-#   reference gradation; phi = 0.6, Z = 6 assumed), which the scenario's physical-input path
-#   does not do today (it sets only the bridge yield stress).
 # Each run takes a few minutes on one core (README "Slump flow").
 set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -18,14 +12,12 @@ threads=1
 only=""
 taus="15 35 80"
 viscosity_Pa_s=50   # plastic viscosity given with tau0 (both or neither: scenario rule)
-love_weber=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
     --tau0) taus="$2"; shift 2 ;;
-    --love-weber) love_weber=1; shift ;;
     -h|--help) sed -n 2,13p "$0"; exit 0 ;;
     *) echo "slump.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -44,15 +36,10 @@ fi
 if [[ "$only" != "reference" ]]; then
   for tau in $taus; do
     tag="tau0_${tau}"
-    [[ $love_weber -eq 1 ]] && tag="lw_tau0_${tau}"
     scen="$out/slump_${tag}.yaml"
     # The reference scenario with the physical rheology inputs (a contact section appended).
     sed "s/^name: slump_reference/name: slump_${tag}/" "$base" > "$scen"
     printf 'contact:\n  paste_yield_stress_Pa: %s\n  plastic_viscosity_Pa_s: %s\n' "$tau" "$viscosity_Pa_s" >> "$scen"
-    if [[ $love_weber -eq 1 ]]; then
-      bond=$(/usr/bin/python3 -c "print(repr($tau * 0.01384**2 / (0.405 * 0.6 * 6)))")
-      printf '  tangential_ball_ball: {bond_s_N: %s}\n  tangential_ball_wall: {bond_s_N: %s}\n' "$bond" "$bond" >> "$scen"
-    fi
     OMP_NUM_THREADS="$threads" "$exe" --scenario "$scen" --out "$out/$tag" --threads "$threads"
     runs+=("$out/$tag")
   done

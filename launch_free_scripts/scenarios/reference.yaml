@@ -69,8 +69,11 @@ fibre:
 # Stiffness: number in (0, 1e12] N/m. Dashpot: number in [0, 1e6] N s/m. Bond: number in [0, 1e6] N.
 contact:
   model: sfrscc                     # sfrscc (Table 3 laws) | linear_hooke (benchmark law, below)
-  # Physical inputs (Love–Weber, model.md §2): both numbers or both null. When given, the
-  # program derives the bonds and dashpots from them instead of using the raw values.
+  # Physical inputs (Love–Weber, model.md §2): both numbers or both null. When given, they
+  # replace the raw values of: ball_ball.bridge_yield_stress_Pa (= τ0), and bond_s_N and
+  # c_s_N_s_per_m of tangential_ball_ball and tangential_ball_wall, from τ0 = 0.405 φZ F_y/D²
+  # and μ_p = φZ(4C_s + C_n)/(5πD) with D the elements' mean diameter, φ their volume over the
+  # poured volume, Z = 6 and C_n the element–element Kelvin dashpot (C_s >= 0).
   paste_yield_stress_Pa: null       # null | number in (0, 1e6] Pa: τ0 of the paste
   plastic_viscosity_Pa_s: null      # null | number in (0, 1e6] Pa s: μ_p
   ball_ball:                        # element–element: Fig. 5 six-zone normal law

@@ -43,7 +43,15 @@ core::BinghamHookeParams bh_from(const io::BinghamHookeSection& t) { return {t.k
 
 }  // namespace
 
-core::WorldConfig world_config_from(const io::Scenario& s, double m_mean) {
+LoveWeber love_weber_contacts(double tau0_Pa, double mu_p_Pa_s, double D_m, double phi, double Z, double c_n) {
+  LoveWeber lw;
+  lw.yield_force_N = tau0_Pa * D_m * D_m / (0.405 * phi * Z);
+  lw.c_s_N_s_per_m = std::max(0.0, (5.0 * core::kPi * D_m * mu_p_Pa_s / (phi * Z) - c_n) / 4.0);
+  return lw;
+}
+
+core::WorldConfig world_config_from(const io::Scenario& s, const core::ElementSet& set, double volume_m3) {
+  const double m_mean = set.total_mass_kg / double(std::max<size_t>(set.size(), 1));
   core::WorldConfig cfg;
   // A cast has a falling stream (up to ~3 m/s) beside a slow bulk: per-body skins from each
   // body's speed (WorldConfig::skin_m), 0.3 mm for the slow bulk up to 5 mm for the stream.
@@ -80,7 +88,23 @@ core::WorldConfig world_config_from(const io::Scenario& s, double m_mean) {
   p.tangential_clump_wall = bh_from(c.tangential_clump_wall);
   p.mu_inner = c.mu_inner;
   p.mu_outer = c.mu_outer;
-  if (c.paste_yield_stress_Pa) p.ball_ball.bridge_yield_stress_Pa = *c.paste_yield_stress_Pa;
+  if (c.paste_yield_stress_Pa && c.plastic_viscosity_Pa_s && set.size() > 0) {
+    // Physical rheology: the paste bridge carries tau0 (Fig. 5 levels), and the element-element
+    // and element-formwork shear elements yield and flow as an assembly with the paste's tau0
+    // and mu_p would (Love-Weber, model.md §2), for the elements' mean diameter and solid
+    // fraction. The normal dashpot keeps its raw value; its share of mu_p is subtracted.
+    const double tau0 = *c.paste_yield_stress_Pa, mu_p = *c.plastic_viscosity_Pa_s;
+    double d_sum = 0;
+    for (double r : set.outer_radius_m) d_sum += 2.0 * r;
+    const double D = d_sum / double(set.size());
+    const double phi = std::min(set.outer_volume_m3 / volume_m3, 1.0);
+    p.ball_ball.bridge_yield_stress_Pa = tau0;
+    const LoveWeber lw = love_weber_contacts(tau0, mu_p, D, phi, kLoveWeberCoordination, p.ball_ball.kelvin.c_n_N_s_per_m);
+    p.tangential_ball_ball.bond_s_N = lw.yield_force_N;
+    p.tangential_ball_ball.c_s_N_s_per_m = lw.c_s_N_s_per_m;
+    p.tangential_ball_wall.bond_s_N = lw.yield_force_N;
+    p.tangential_ball_wall.c_s_N_s_per_m = lw.c_s_N_s_per_m;
+  }
   return cfg;
 }
 
@@ -123,8 +147,7 @@ Cast::Cast(const io::Scenario& s, const std::string& yaml) : scenario_(s), scena
     elements_.total_mass_kg = core_mass;
     elements_.density_kg_per_m3 *= scale;
   }
-  double m_mean = elements_.total_mass_kg / double(elements_.size());
-  world_ = std::make_unique<core::World>(world_config_from(s, m_mean));
+  world_ = std::make_unique<core::World>(world_config_from(s, elements_, pour_volume_m3_));
   world_->set_walls(s.formwork.open_top ? core::open_box_walls(size) : core::closed_box_walls(size));
   fibre_geometry_ = core::FibreGeometry::build(fibre_shape_from(s.fibre));
   world_->set_fibre_geometry(fibre_geometry_);

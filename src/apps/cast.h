@@ -34,8 +34,22 @@ struct CastProgress {
   size_t elements = 0, fibres = 0;  // bodies in the world so far
 };
 
-// The engine configuration a scenario asks for (contact laws from raw or physical inputs).
-core::WorldConfig world_config_from(const io::Scenario& s, double mean_element_mass_kg);
+// The engine configuration a scenario asks for (contact laws from raw or physical inputs), for
+// the elements `set` that fill `volume_m3` (their mean mass sets the Kelvin constants from a
+// contact time; their mean diameter and solid fraction the Love-Weber conversion of tau0, mu_p).
+core::WorldConfig world_config_from(const io::Scenario& s, const core::ElementSet& set, double volume_m3);
+
+// Love-Weber estimates (model.md §2) for an assembly of elements of diameter D, solid fraction
+// phi and coordination Z: tau0 = 0.405 phi Z F_y / D^2 and mu_p = phi Z (4 C_s + C_n)/(5 pi D).
+// Inverted: the contact yield force F_y and tangential dashpot C_s that give the paste's tau0 and
+// mu_p, with the normal dashpot C_n given; C_s is 0 when C_n alone already exceeds mu_p.
+struct LoveWeber {
+  double yield_force_N = 0;
+  double c_s_N_s_per_m = 0;
+};
+constexpr double kLoveWeberCoordination = 6.0;  // dense random packing of frictional spheres
+LoveWeber love_weber_contacts(double tau0_Pa, double mu_p_Pa_s, double diameter_m, double solid_fraction,
+                              double coordination, double c_n_N_s_per_m);
 core::FibreShape fibre_shape_from(const io::FibreSection& f);
 // The element core fractions of the scenario's gradation, with their masses from the mix.
 core::ElementGradation element_gradation_from(const io::Scenario& s);

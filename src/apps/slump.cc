@@ -117,8 +117,7 @@ SlumpResult run_slump(const io::Scenario& s, const SlumpOptions& opt) {
   const double non_fibre = s.mix.total_kg_per_m3() - s.mix.fibres_kg_per_m3;
   const core::ElementSet set = core::generate_elements(element_gradation_from(s), omega, non_fibre * omega, rng);
   res.density_kg_per_m3 = set.total_mass_kg / omega;
-  const double m_mean = set.total_mass_kg / double(set.size());
-  const core::WorldConfig cfg = world_config_from(s, m_mean);
+  const core::WorldConfig cfg = world_config_from(s, set, omega);
 
   core::Frustum cone;
   cone.base_radius_m = 0.5 * sf.cone_base_diameter_m;

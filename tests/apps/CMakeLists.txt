@@ -16,3 +16,8 @@ sfrscc_add_gtest(render_cli_test
   SOURCES render_cli_test.cc
   LIBS sfrscc_cast_lib
   LABELS apps)
+
+sfrscc_add_gtest(config_test
+  SOURCES config_test.cc
+  LIBS sfrscc_cast_lib
+  LABELS apps)

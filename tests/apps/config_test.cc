@@ -1,0 +1,70 @@
+// The scenario's physical rheology inputs reach the contact laws through the Love-Weber
+// estimates (model.md §2): inverting them must give back tau0 and mu_p, and a cast's engine
+// configuration must carry the inverted yield force and dashpot; raw parameters stay raw.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "apps/cast.h"
+#include "tiny_scenario.h"
+
+namespace sfrscc::apps {
+namespace {
+
+// The forward estimates, written out as model.md §2 gives them.
+double tau0_Pa(double f_y, double D, double phi, double Z) { return 0.405 * phi * Z * f_y / (D * D); }
+double mu_p_Pa_s(double c_s, double c_n, double D, double phi, double Z) { return phi * Z * (4 * c_s + c_n) / (5 * core::kPi * D); }
+
+TEST(LoveWeber, InvertedContactsGiveBackTheRheology) {
+  for (double tau0 : {15.0, 35.0, 80.0})
+    for (double mu_p : {20.0, 50.0}) {
+      const LoveWeber lw = love_weber_contacts(tau0, mu_p, 13.8e-3, 0.62, 6.0, 0.5);
+      EXPECT_NEAR(tau0_Pa(lw.yield_force_N, 13.8e-3, 0.62, 6.0), tau0, 1e-12 * tau0);
+      EXPECT_NEAR(mu_p_Pa_s(lw.c_s_N_s_per_m, 0.5, 13.8e-3, 0.62, 6.0), mu_p, 1e-12 * mu_p);
+    }
+  // tau0 = 30 Pa on elements of 13.8 mm: F_y = 30 * 0.0138^2 / (0.405 * 0.62 * 6) = 3.79 mN.
+  EXPECT_NEAR(love_weber_contacts(30, 50, 13.8e-3, 0.62, 6, 0.5).yield_force_N, 3.7925e-3, 1e-6);
+  // A normal dashpot that alone gives more than mu_p: no negative tangential dashpot.
+  EXPECT_EQ(love_weber_contacts(30, 0.01, 13.8e-3, 0.62, 6, 0.5).c_s_N_s_per_m, 0.0);
+}
+
+struct Built {
+  core::WorldConfig cfg;
+  core::ElementSet set;
+  double volume_m3;
+};
+
+Built build(const std::string& extra_yaml) {
+  const io::Scenario s = io::parse_scenario(std::string(test_scenes::kTinyScenario) + extra_yaml, "tiny.yaml");
+  core::Rng rng(1);
+  const double volume = 0.04 * 0.04 * 0.04;
+  const double non_fibre = s.mix.total_kg_per_m3() - s.mix.fibres_kg_per_m3;
+  Built b{{}, core::generate_elements(element_gradation_from(s), volume, non_fibre * volume, rng), volume};
+  b.cfg = world_config_from(s, b.set, volume);
+  return b;
+}
+
+TEST(WorldConfigFrom, PhysicalRheologySetsTheShearElementsByLoveWeber) {
+  const Built raw = build("");
+  const Built phys = build("contact: {paste_yield_stress_Pa: 40, plastic_viscosity_Pa_s: 30}\n");
+  ASSERT_GT(phys.set.size(), 10u);
+  double D = 0;
+  for (double r : phys.set.outer_radius_m) D += 2 * r / double(phys.set.size());
+  const double phi = phys.set.outer_volume_m3 / phys.volume_m3;
+  ASSERT_GT(phi, 0.3);
+  ASSERT_LT(phi, 1.0);
+  const auto& t = phys.cfg.sfrscc.tangential_ball_ball;
+  EXPECT_NEAR(tau0_Pa(t.bond_s_N, D, phi, kLoveWeberCoordination), 40.0, 1e-9);
+  EXPECT_NEAR(mu_p_Pa_s(t.c_s_N_s_per_m, phys.cfg.sfrscc.ball_ball.kelvin.c_n_N_s_per_m, D, phi, kLoveWeberCoordination),
+              30.0, 1e-9);
+  EXPECT_EQ(phys.cfg.sfrscc.tangential_ball_wall.bond_s_N, t.bond_s_N);
+  EXPECT_EQ(phys.cfg.sfrscc.ball_ball.bridge_yield_stress_Pa, 40.0);
+  // Without physical inputs the raw values stand (the engine defaults here).
+  EXPECT_EQ(raw.cfg.sfrscc.tangential_ball_ball.bond_s_N, core::BinghamHookeParams{}.bond_s_N);
+  EXPECT_EQ(raw.cfg.sfrscc.tangential_ball_ball.c_s_N_s_per_m, core::BinghamHookeParams{}.c_s_N_s_per_m);
+  EXPECT_NE(raw.cfg.sfrscc.tangential_ball_ball.bond_s_N, t.bond_s_N);
+}
+
+}  // namespace
+}  // namespace sfrscc::apps
