@@ -97,8 +97,8 @@ void World::rebuild() {
           if ((X[ba] - XM[bb * M + k]).squaredNorm() < reach * reach)
             out.push_back(pair_key(ba, kFibreBit | uint32_t(bb * M + k)));
       } else {
-        // Members of one fibre never interact: Bullet's filter drops such proxy pairs when they
-        // are created; checked again here so that none can reach the force loop.
+        // Members of one fibre never interact: the broad phase drops such proxy pairs (its
+        // collector, broad_phase.cc); checked again here so that none can reach the force loop.
         if (ba == bb) continue;
         const double reach = 2 * r_f + film_ff + 0.5 * (SF[ba] + SF[bb]);
         const size_t a0 = size_t(ProxyTag::chunk(ta)) * C, a1 = std::min(M, a0 + C);
