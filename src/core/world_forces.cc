@@ -224,8 +224,9 @@ void World::evaluate_pairs() {
     const Vec3 d = wall ? Vec3::Zero() : Vec3(xa - position(b));
     if (wall ? wall_dist >= reach : d.squaredNorm() >= reach * reach) {
       // Apart: forget shear, slider and bridge (S >= S_rup breaks it); no force is written,
-      // the gather skips inactive pairs.
-      h = ContactHistory{};
+      // the gather skips inactive pairs. A pair neither touching nor bridged holds no state
+      // already (the not-touching path below clears it), so most apart pairs write nothing.
+      if (h.touching | h.bridge) h = ContactHistory{};
       P.active[p] = 0;
       continue;
     }

@@ -23,11 +23,7 @@ namespace fs = std::filesystem;
 
 using test_scenes::kTinyScenario;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sfrscc_cast_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test_scenes::fresh_dir("cast_test", name); }
 
 io::Snapshot run_to_end(const fs::path& dir, int64_t stop_after_blocks = -1) {
   const io::Scenario s = io::parse_scenario(kTinyScenario, "tiny.yaml");

@@ -19,11 +19,7 @@ namespace fs = std::filesystem;
 
 using test_scenes::kTinyScenario;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sfrscc_render_cli_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test_scenes::fresh_dir("render_cli_test", name); }
 
 int run(std::vector<std::string> args, const BagStateReader& reader, std::string* err = nullptr) {
   args.insert(args.begin(), "sfrscc_render");

@@ -2,6 +2,11 @@
 // a 40 mm mould, sand-sized elements, six short straight fibres, poured in ~0.1 s.
 #pragma once
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
 namespace sfrscc::apps::test_scenes {
 
 inline constexpr const char* kTinyScenario = R"(
@@ -19,5 +24,13 @@ inlet: {centre_mm: [20, 20], height_mm: 60, radius_mm: 12, flow_rate_l_per_s: 0.
 time: {dt_s: auto, max_time_s: 0.25, settle_kinetic_energy_J: 2.0e-6, settle_hold_s: 0.02}
 output: {snapshot_period_s: 0.02, images: false, grid: [2, 2, 2], xdmf: true}
 )";
+
+// An empty scratch folder for one test of one suite (removed first if a run left it behind).
+inline std::filesystem::path fresh_dir(const std::string& suite, const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("sfrscc_" + suite + "_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(d);
+  return d;
+}
 
 }  // namespace sfrscc::apps::test_scenes
