@@ -614,11 +614,17 @@ RunResult run_cast(Cast& cast, const RunOptions& opt, const std::atomic<bool>* s
   res.xdmf_path = cast.scenario().output.xdmf ? (fs::path(opt.out_dir) / "cast.xdmf").string() : "";
   io::CastFileOptions fo;
   fo.xdmf_path = res.xdmf_path;
+  // Wall time of the cast so far (earlier runs of a restarted cast included), for the record
+  // (the validation report's "how it was produced"): /metadata wall_time_s and threads.
+  double earlier_wall_s = 0;
   io::CastFileWriter writer = [&] {
     if (opt.resume) {
       {
         io::CastFileReader reader(res.h5_path);
         cast.restore(reader.read_restart());
+        const io::Metadata m = reader.metadata();
+        const auto w = m.find("wall_time_s");
+        if (w != m.end() && std::holds_alternative<double>(w->second)) earlier_wall_s = std::get<double>(w->second);
       }
       return io::CastFileWriter::open_append(res.h5_path, fo);
     }
@@ -655,6 +661,8 @@ RunResult run_cast(Cast& cast, const RunOptions& opt, const std::atomic<bool>* s
     writer.close();
     throw;
   }
+  writer.set_metadata("wall_time_s", earlier_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  writer.set_metadata("threads", double(omp_get_max_threads()));
   writer.write_restart(cast.restart_state());
   if (!res.interrupted) {
     writer.write_final(cast.snapshot());

@@ -21,3 +21,8 @@ sfrscc_add_gtest(config_test
   SOURCES config_test.cc
   LIBS sfrscc_cast_lib
   LABELS apps)
+
+sfrscc_add_gtest(report_test
+  SOURCES report_test.cc
+  LIBS sfrscc_cast_lib
+  LABELS apps)

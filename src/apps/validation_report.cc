@@ -1,0 +1,757 @@
+#include "apps/validation_report.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <variant>
+
+#include "analysis/report.h"
+#include "apps/render_cli.h"
+#include "io/cast_file.h"
+#include "io/scenario.h"
+#include "render/chart.h"
+#include "render/image.h"
+
+namespace sfrscc::apps {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: sfrscc_report --out DIR --casts ROOT [--slump DIR]... [--ctest-log FILE] [--notes FILE]\n"
+    "                     [--title T] [--size PX]\n"
+    "       sfrscc_report --has-final FILE.h5\n";
+
+constexpr const char* kHelp =
+    "The validation report of issue 7 (calibrate on C1, predict C2 and C3).\n"
+    "\n"
+    "  --casts ROOT      the casts, as ROOT/<mix>/seed<N>/cast.h5 (mix: any folder name, N: integer)\n"
+    "  --out DIR         writes DIR/report.md, DIR/predictions.csv, DIR/statistics.csv,\n"
+    "                    DIR/theta_<mix>.csv and DIR/images/ (<mix>_seed<N>_{top,side,fibres}.png of the\n"
+    "                    lowest finished seed of each mix, theta_<mix>.png)\n"
+    "  --slump DIR       a sfrscc_slump output folder (its slump.json goes into the report); repeatable\n"
+    "  --ctest-log FILE  the output of `ctest --output-on-failure` (the test table of the report)\n"
+    "  --notes FILE      Markdown inserted verbatim as the report's \"not met / caveats\" section\n"
+    "  --title T         the report's title\n"
+    "  --size PX         size of the rendered cast images (default: the scenario's image_size_px)\n"
+    "  --has-final FILE  no report: exit 0 if the cast file has a final state, 1 if not, 2 if unreadable\n"
+    "\n"
+    "The orientation numbers are recomputed from each final state's fibres (direct <|cos theta|> and\n"
+    "the virtual inductive test); a cast without a final state is listed as unfinished and left out of\n"
+    "the statistics. Exit codes: 0 done (prints the report's path), 1 a failure (an unreadable cast\n"
+    "file, named), 2 a usage error, a missing ROOT or no cast files.\n";
+
+constexpr const char* kDefaultTitle = "sfrscc_dem validation report: calibrate on C1, predict C2 and C3 (issue 7)";
+constexpr const char* kAxis[3] = {"x", "y", "z"};
+constexpr const char* kQuantity[6] = {"eta_x_direct",    "eta_y_direct",    "eta_z_direct",
+                                      "eta_x_inductive", "eta_y_inductive", "eta_z_inductive"};
+// Chart size (px): wide enough for 18 groups of three bars with readable labels.
+constexpr int kChartWidth_px = 1000;
+constexpr int kChartHeight_px = 650;
+
+struct ReportArgs {
+  std::string out, casts, ctest_log, notes, title = kDefaultTitle, has_final;
+  std::vector<std::string> slump;
+  int size_px = 0;
+  bool help = false;
+};
+
+ReportArgs parse_args(int argc, const char* const* argv) {
+  ReportArgs a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--out") a.out = value();
+    else if (k == "--casts") a.casts = value();
+    else if (k == "--slump") a.slump.push_back(value());
+    else if (k == "--ctest-log") a.ctest_log = value();
+    else if (k == "--notes") a.notes = value();
+    else if (k == "--title") a.title = value();
+    else if (k == "--has-final") a.has_final = value();
+    else if (k == "--size") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long px = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || px <= 0 || px > 8192) throw std::invalid_argument("--size needs a pixel count in 1..8192, got '" + v + "'");
+      a.size_px = int(px);
+    } else if (k == "-h" || k == "--help") a.help = true;
+    else throw std::invalid_argument("unknown argument " + k);
+  }
+  if (a.help || !a.has_final.empty()) return a;
+  if (a.out.empty()) throw std::invalid_argument("--out DIR is required");
+  if (a.casts.empty()) throw std::invalid_argument("--casts ROOT is required");
+  return a;
+}
+
+std::string read_text(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read " + what);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+std::string sig6(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+std::string signed_percent(double fraction) {
+  if (!std::isfinite(fraction)) return "n/a";
+  char b[64];
+  std::snprintf(b, sizeof b, "%+.1f %%", 100 * fraction);
+  return b;
+}
+std::string mean_sd(const MixStatistics& s, int q) {
+  return fixed(s.mean[q], 4) + " ± " + (s.n > 1 ? fixed(s.sd[q], 4) : std::string("n/a"));
+}
+std::string duration(double s) {
+  if (s < 0) return "n/a";
+  if (s < 120) return fixed(s, 1) + " s";
+  if (s < 7200) return fixed(s / 60, 1) + " min";
+  return fixed(s / 3600, 2) + " h";
+}
+
+// The command line as one could paste it into a shell (arguments quoted where needed).
+std::string command_line(int argc, const char* const* argv) {
+  std::string c;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    const bool plain = !a.empty() && std::all_of(a.begin(), a.end(), [](unsigned char ch) {
+      return std::isalnum(ch) || std::string("/._-=:,+@%").find(char(ch)) != std::string::npos;
+    });
+    if (!plain) {
+      std::string q = "'";
+      for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+      a = q + "'";
+    }
+    c += (i ? " " : "") + a;
+  }
+  return c;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[64];
+  std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return b;
+}
+
+// A finished cast's numbers in kQuantity order.
+std::array<double, 6> quantities(const CastResult& c) {
+  return {c.eta_direct[0], c.eta_direct[1], c.eta_direct[2], c.eta_inductive[0], c.eta_inductive[1], c.eta_inductive[2]};
+}
+
+bool is_c1(const std::string& mix) {
+  std::string m = mix;
+  for (auto& ch : m) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return m == "c1";
+}
+
+}  // namespace
+
+std::vector<CastEntry> find_casts(const std::string& root) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) throw std::runtime_error("casts root '" + root + "' is not a folder");
+  std::vector<CastEntry> casts;
+  static const std::regex seed_re("seed([0-9]{1,9})");
+  for (const auto& mix_dir : fs::directory_iterator(root)) {
+    if (!mix_dir.is_directory()) continue;
+    for (const auto& seed_dir : fs::directory_iterator(mix_dir.path())) {
+      std::smatch m;
+      const std::string name = seed_dir.path().filename().string();
+      if (!seed_dir.is_directory() || !std::regex_match(name, m, seed_re)) continue;
+      const fs::path h5 = seed_dir.path() / "cast.h5";
+      if (!fs::is_regular_file(h5)) continue;
+      casts.push_back({mix_dir.path().filename().string(), std::stol(m[1].str()), h5.string()});
+    }
+  }
+  std::sort(casts.begin(), casts.end(), [](const CastEntry& a, const CastEntry& b) {
+    return a.mix != b.mix ? a.mix < b.mix : a.seed < b.seed;
+  });
+  return casts;
+}
+
+CastResult analyse_cast(const CastEntry& entry) {
+  CastResult r;
+  r.entry = entry;
+  std::map<std::string, std::vector<double>> stored;
+  {
+    io::CastFileReader reader(entry.path);  // errors start with the path
+    r.snapshots = reader.snapshot_count();
+    r.program_version = reader.program_version();
+    r.created_utc = reader.created_utc();
+    const io::Metadata m = reader.metadata();
+    auto number = [&](const char* key) {
+      const auto it = m.find(key);
+      return it != m.end() && std::holds_alternative<double>(it->second) ? std::get<double>(it->second) : -1.0;
+    };
+    r.wall_time_s = number("wall_time_s");
+    r.threads = number("threads");
+    r.finished = reader.has_final();
+    if (!r.finished) {
+      r.time_s = r.snapshots > 0 ? reader.snapshot_times_s().back() : -1;
+      return r;
+    }
+    const io::Snapshot fin = reader.read_final();
+    for (const char* key : {"orientation/eta_direct", "orientation/eta_inductive"}) {
+      const auto it = fin.arrays.find(key);
+      if (it != fin.arrays.end()) stored[key] = it->second.data;
+    }
+  }
+  try {
+    // The same reading and arithmetic as sfrscc_render and the cast itself (render_cli.h).
+    const FibreState state = read_cast_file_state(entry.path, -1);
+    const io::Scenario scenario = io::parse_scenario(state.scenario_yaml, entry.path + ":/scenario");
+    const analysis::FibreSet fibres = fibre_set_of(scenario, state);
+    if (fibres.size() == 0) throw std::runtime_error("the final state has no fibres");
+    analysis::AnalysisOptions opt;
+    opt.box.max_m = Eigen::Vector3d(scenario.formwork.size_m[0], scenario.formwork.size_m[1], scenario.formwork.size_m[2]);
+    opt.field.grid = {scenario.output.grid[0], scenario.output.grid[1], scenario.output.grid[2]};
+    const analysis::OrientationReport rep = analysis::analyse_orientation(fibres, opt);
+    r.time_s = state.time_s;
+    r.fibre_count = fibres.size();
+    for (int i = 0; i < 3; ++i) {
+      r.eta_direct[i] = rep.global.eta[i];
+      r.eta_inductive[i] = rep.inductive.eta[i];
+    }
+    r.histogram = rep.histogram;
+    const std::pair<const char*, const std::array<double, 3>*> pairs[] = {{"orientation/eta_direct", &r.eta_direct},
+                                                                           {"orientation/eta_inductive", &r.eta_inductive}};
+    for (const auto& [key, mine] : pairs) {
+      const auto it = stored.find(key);
+      if (it == stored.end() || it->second.size() != 3) continue;
+      for (int i = 0; i < 3; ++i)
+        r.stored_max_relative_difference = std::max(
+            r.stored_max_relative_difference, std::abs((*mine)[i] - it->second[i]) / std::max(std::abs(it->second[i]), 1e-300));
+    }
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    if (what.rfind(entry.path, 0) == 0) throw;
+    throw std::runtime_error(entry.path + ": " + what);
+  }
+  return r;
+}
+
+MixStatistics mix_statistics(const std::string& mix, const std::vector<CastResult>& casts) {
+  MixStatistics s;
+  s.mix = mix;
+  std::vector<std::array<double, 6>> v;
+  for (const auto& c : casts)
+    if (c.entry.mix == mix && c.finished) v.push_back(quantities(c));
+  s.n = v.size();
+  for (int q = 0; q < 6; ++q) {
+    double sum = 0;
+    for (const auto& x : v) sum += x[q];
+    s.mean[q] = s.n > 0 ? sum / double(s.n) : std::numeric_limits<double>::quiet_NaN();
+    double ss = 0;
+    for (const auto& x : v) ss += (x[q] - s.mean[q]) * (x[q] - s.mean[q]);
+    s.sd[q] = s.n > 1 ? std::sqrt(ss / double(s.n - 1)) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return s;
+}
+
+double isotropic_fraction(double a_deg, double b_deg) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  return std::cos(a_deg * kDeg) - std::cos(b_deg * kDeg);
+}
+
+std::vector<CtestResult> parse_ctest_log(const std::string& text) {
+  // "  1/171 Test   #1: name ........................   Passed    0.02 sec"
+  // "  3/171 Test   #3: name ........................***Failed    0.10 sec"
+  static const std::regex line_re(R"(^\s*\d+/\d+\s+Test\s+#\d+:\s+(\S+)\s+\.*\s*\**([^*].*?)\s+([0-9.]+)\s+sec\s*$)");
+  std::vector<CtestResult> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::smatch m;
+    if (!std::regex_match(line, m, line_re)) continue;
+    CtestResult t;
+    t.name = m[1].str();
+    t.status = m[2].str();
+    t.passed = t.status == "Passed";
+    t.time_s = std::stod(m[3].str());
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> parse_flat_json(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  size_t i = 0;
+  auto skip = [&] {
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  };
+  auto fail = [&](const std::string& what) { throw std::runtime_error("not a flat JSON object: " + what + " at offset " + std::to_string(i)); };
+  auto string_at = [&]() {
+    if (i >= text.size() || text[i] != '"') fail("expected a string");
+    std::string s;
+    for (++i; i < text.size() && text[i] != '"'; ++i) {
+      if (text[i] == '\\' && i + 1 < text.size()) ++i;  // the writer escapes nothing else
+      s += text[i];
+    }
+    if (i >= text.size()) fail("unterminated string");
+    ++i;
+    return s;
+  };
+  skip();
+  if (i >= text.size() || text[i] != '{') fail("expected '{'");
+  ++i;
+  skip();
+  if (i < text.size() && text[i] == '}') return out;
+  while (true) {
+    skip();
+    const std::string key = string_at();
+    skip();
+    if (i >= text.size() || text[i] != ':') fail("expected ':'");
+    ++i;
+    skip();
+    std::string value;
+    if (i < text.size() && text[i] == '"') value = string_at();
+    else {
+      const size_t start = i;
+      while (i < text.size() && text[i] != ',' && text[i] != '}') ++i;
+      value = text.substr(start, i - start);
+      while (!value.empty() && std::isspace(static_cast<unsigned char>(value.back()))) value.pop_back();
+      if (value.empty() || value[0] == '{' || value[0] == '[') fail("expected a scalar value for '" + key + "'");
+    }
+    out.emplace_back(key, value);
+    skip();
+    if (i < text.size() && text[i] == ',') {
+      ++i;
+      continue;
+    }
+    if (i < text.size() && text[i] == '}') break;
+    fail("expected ',' or '}'");
+  }
+  return out;
+}
+
+namespace {
+
+// θ fractions per axis pooled over the finished casts of a mix (every fibre one weight).
+struct PooledTheta {
+  int bins = analysis::kDefaultHistogramBins;
+  double bin_width_deg = 90.0 / analysis::kDefaultHistogramBins;
+  std::array<std::vector<double>, 3> fraction;
+  double fibres = 0;
+};
+PooledTheta pool_theta(const std::string& mix, const std::vector<CastResult>& casts) {
+  PooledTheta p;
+  for (auto& f : p.fraction) f.assign(p.bins, 0.0);
+  for (const auto& c : casts) {
+    if (c.entry.mix != mix || !c.finished) continue;
+    if (c.histogram.bins() != p.bins) throw std::logic_error("histogram bin count changed");
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < p.bins; ++b) p.fraction[a][b] += c.histogram.weight(a, b);
+    p.fibres += c.histogram.total_weight();
+  }
+  if (p.fibres > 0)
+    for (auto& f : p.fraction)
+      for (auto& v : f) v /= p.fibres;
+  return p;
+}
+
+std::string theta_csv(const PooledTheta& p) {
+  std::ostringstream c;
+  c << "theta_min_deg,theta_max_deg,fraction_x,fraction_y,fraction_z,fraction_isotropic\n";
+  char b[256];
+  for (int k = 0; k < p.bins; ++k) {
+    const double lo = k * p.bin_width_deg, hi = (k + 1) * p.bin_width_deg;
+    std::snprintf(b, sizeof b, "%g,%g,%.17g,%.17g,%.17g,%.17g\n", lo, hi, p.fraction[0][k], p.fraction[1][k],
+                  p.fraction[2][k], isotropic_fraction(lo, hi));
+    c << b;
+  }
+  return c.str();
+}
+
+render::Image theta_chart(const std::string& mix, const PooledTheta& p, size_t casts) {
+  render::BinnedChart ch;
+  ch.title = "θ distribution per axis, " + mix + " (" + std::to_string(casts) + (casts == 1 ? " cast, " : " casts, ") +
+             std::to_string(long(std::lround(p.fibres))) + " fibres)";
+  ch.x_label = "θ_i = acos|p·e_i| (°)";
+  ch.y_label = "fraction of fibres per 5° bin";
+  ch.x_min = 0;
+  ch.x_max = 90;
+  ch.x_tick_step = 10;
+  const render::Rgba8 colour[3] = {{214, 39, 40, 255}, {44, 160, 44, 255}, {31, 119, 180, 255}};
+  for (int a = 0; a < 3; ++a) ch.series.push_back({std::string("θ_") + kAxis[a], colour[a], p.fraction[a], true});
+  std::vector<double> iso(p.bins);
+  for (int k = 0; k < p.bins; ++k) iso[k] = isotropic_fraction(k * p.bin_width_deg, (k + 1) * p.bin_width_deg);
+  ch.series.push_back({"isotropic (cos a − cos b)", {0, 0, 0, 255}, iso, false});
+  return render::draw_binned_chart(ch, kChartWidth_px, kChartHeight_px);
+}
+
+// The rendered views of one cast, moved to images/<mix>_seed<N>_{top,side,fibres}.png.
+std::vector<std::string> render_cast_images(const CastResult& c, const fs::path& images_dir, int size_px) {
+  const std::string stem = c.entry.mix + "_seed" + std::to_string(c.entry.seed);
+  const fs::path tmp = images_dir / (".render_" + stem);
+  fs::remove_all(tmp);
+  const std::vector<std::string> written = render_state(read_cast_file_state(c.entry.path, -1), tmp.string(), size_px);
+  std::vector<std::string> names;
+  for (const auto& w : written) {
+    const std::string name = stem + "_" + fs::path(w).filename().string();
+    fs::rename(w, images_dir / name);
+    names.push_back("images/" + name);
+  }
+  fs::remove_all(tmp);
+  return names;
+}
+
+std::string slump_section(const std::vector<std::string>& dirs, std::vector<std::string>& caveats) {
+  std::ostringstream md;
+  if (dirs.empty()) {
+    md << "No slump-flow runs were given (`--slump DIR`).\n\n";
+    return md.str();
+  }
+  md << "From `slump.json` of each `sfrscc_slump` run (targets of validation.md: reference SF 600–750 mm, "
+        "T500 2–5 s; τ0 read by Roussel & Coussot within 15 % of the input).\n\n";
+  md << "| run | folder | seed | τ0 input (Pa) | SF (mm) | d_x × d_y (mm) | T500 (s) | τ0 read (Pa) | error | SF 600–750 mm | "
+        "T500 2–5 s | τ0 within 15 % | stopped | wall time |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& d : dirs) {
+    const std::string path = (fs::path(d) / "slump.json").string();
+    std::map<std::string, std::string> j;
+    try {
+      for (auto& [k, v] : parse_flat_json(read_text(path, "the slump-flow result"))) j[k] = v;
+    } catch (const std::exception& e) {
+      md << "| — | `" << d << "` | | | | | | | | | | | | |\n";
+      caveats.push_back(std::string("slump-flow folder `") + d + "` has no readable slump.json (" + e.what() + ")");
+      continue;
+    }
+    auto get = [&](const char* k) { return j.count(k) ? j[k] : std::string("—"); };
+    auto num = [&](const char* k, int decimals) {
+      if (!j.count(k) || j[k] == "null") return std::string("—");
+      try {
+        return fixed(std::stod(j[k]), decimals);
+      } catch (const std::exception&) {
+        return j[k];
+      }
+    };
+    auto flag = [&](const char* k) {
+      if (!j.count(k)) return std::string("—");
+      return j[k] == "true" ? std::string("met") : j[k] == "false" ? std::string("**not met**") : j[k];
+    };
+    std::string err = "—";
+    if (j.count("tau0_relative_error")) {
+      try {
+        err = signed_percent(std::stod(j["tau0_relative_error"]));
+      } catch (const std::exception&) {
+      }
+    }
+    md << "| " << get("scenario") << " | `" << d << "` | " << get("seed") << " | " << num("tau0_input_Pa", 1) << " | "
+       << num("sf_mm", 0) << " | " << num("d_x_mm", 0) << " × " << num("d_y_mm", 0) << " | " << num("t500_s", 2) << " | "
+       << num("tau0_read_Pa", 1) << " | " << err << " | " << flag("sf_in_600_750_mm") << " | " << flag("t500_in_2_5_s")
+       << " | " << flag("tau0_within_15_percent") << " | " << get("stopped") << " | "
+       << (j.count("wall_time_s") ? duration(std::stod(j["wall_time_s"])) : std::string("—")) << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
+std::string ctest_section(const std::string& log_path, std::vector<std::string>& caveats) {
+  std::ostringstream md;
+  if (log_path.empty()) {
+    md << "No ctest log was given (`--ctest-log FILE`).\n\n";
+    return md.str();
+  }
+  const std::vector<CtestResult> tests = parse_ctest_log(read_text(log_path, "the ctest log"));
+  const size_t passed = size_t(std::count_if(tests.begin(), tests.end(), [](const CtestResult& t) { return t.passed; }));
+  md << "From `" << log_path << "`: **" << passed << " of " << tests.size() << " tests passed**";
+  if (passed != tests.size()) {
+    md << "; not passed: ";
+    bool first = true;
+    for (const auto& t : tests)
+      if (!t.passed) md << (first ? "" : ", ") << "`" << t.name << "` (" << t.status << ")", first = false;
+    caveats.push_back(std::to_string(tests.size() - passed) + " test(s) of the single-contact and analytic suite did not pass");
+  }
+  md << ".\n\n";
+  if (tests.empty()) {
+    md << "The log holds no ctest result lines.\n\n";
+    caveats.push_back("the ctest log `" + log_path + "` holds no test results");
+    return md.str();
+  }
+  md << "| test | result | time (s) |\n|---|---|---|\n";
+  for (const auto& t : tests) md << "| `" << t.name << "` | " << (t.passed ? "passed" : "**" + t.status + "**") << " | " << fixed(t.time_s, 2) << " |\n";
+  md << "\n";
+  return md.str();
+}
+
+int has_final_main(const std::string& path) {
+  try {
+    return io::CastFileReader(path).has_final() ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "sfrscc_report: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+int report_main(int argc, const char* const* argv) {
+  ReportArgs a;
+  try {
+    a = parse_args(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "sfrscc_report: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  if (a.help) {
+    std::cout << kUsage << "\n" << kHelp;
+    return 0;
+  }
+  if (!a.has_final.empty()) return has_final_main(a.has_final);
+
+  std::vector<CastEntry> entries;
+  try {
+    entries = find_casts(a.casts);
+  } catch (const std::exception& e) {
+    std::cerr << "sfrscc_report: " << e.what() << "\n";
+    return 2;
+  }
+  if (entries.empty()) {
+    std::cerr << "sfrscc_report: no cast files under '" << a.casts << "' (expected " << a.casts << "/<mix>/seed<N>/cast.h5)\n";
+    return 2;
+  }
+  if (!a.notes.empty() && !fs::is_regular_file(a.notes)) {
+    std::cerr << "sfrscc_report: --notes: '" << a.notes << "' is not a readable file\n";
+    return 2;
+  }
+
+  try {
+    std::vector<CastResult> casts;
+    for (const auto& e : entries) {
+      casts.push_back(analyse_cast(e));
+      std::cerr << "sfrscc_report: " << e.path << ": " << (casts.back().finished ? "finished" : "UNFINISHED") << "\n";
+    }
+    std::vector<std::string> mixes;
+    for (const auto& c : casts)
+      if (std::find(mixes.begin(), mixes.end(), c.entry.mix) == mixes.end()) mixes.push_back(c.entry.mix);
+    std::vector<MixStatistics> stats;
+    for (const auto& m : mixes) stats.push_back(mix_statistics(m, casts));
+    std::vector<std::string> caveats;  // automatic findings for section 7
+
+    const fs::path out(a.out), images = out / "images";
+    fs::create_directories(images);
+
+    // predictions.csv: the eight columns of issue 7 first, in this order.
+    {
+      std::ostringstream c;
+      c << "mix,seed,eta_x_direct,eta_y_direct,eta_z_direct,eta_x_inductive,eta_y_inductive,eta_z_inductive,"
+           "fibre_count,time_s,wall_time_s\n";
+      for (const auto& r : casts) {
+        if (!r.finished) continue;
+        c << r.entry.mix << "," << r.entry.seed;
+        for (double v : quantities(r)) c << "," << sig6(v);
+        c << "," << r.fibre_count << "," << sig6(r.time_s) << "," << (r.wall_time_s >= 0 ? sig6(r.wall_time_s) : "") << "\n";
+      }
+      write_text(out / "predictions.csv", c.str());
+    }
+    // statistics.csv: per mix and quantity, n, mean and sample sd (empty for n = 1).
+    {
+      std::ostringstream c;
+      c << "mix,quantity,n,mean,sd\n";
+      char b[256];
+      for (const auto& s : stats)
+        for (int q = 0; q < 6; ++q) {
+          std::snprintf(b, sizeof b, "%s,%s,%zu,%.17g,", s.mix.c_str(), kQuantity[q], s.n, s.mean[q]);
+          c << b;
+          if (s.n > 1) {
+            std::snprintf(b, sizeof b, "%.17g", s.sd[q]);
+            c << b;
+          }
+          c << "\n";
+        }
+      write_text(out / "statistics.csv", c.str());
+    }
+    // θ distributions and the images of the lowest finished seed per mix.
+    std::map<std::string, std::vector<std::string>> cast_images;
+    std::map<std::string, std::string> chart_image;
+    std::map<std::string, long> image_seed;
+    for (size_t m = 0; m < mixes.size(); ++m) {
+      if (stats[m].n == 0) continue;
+      const PooledTheta p = pool_theta(mixes[m], casts);
+      write_text(out / ("theta_" + mixes[m] + ".csv"), theta_csv(p));
+      render::write_png(images / ("theta_" + mixes[m] + ".png"), theta_chart(mixes[m], p, stats[m].n));
+      chart_image[mixes[m]] = "images/theta_" + mixes[m] + ".png";
+      for (const auto& c : casts)
+        if (c.entry.mix == mixes[m] && c.finished) {
+          cast_images[mixes[m]] = render_cast_images(c, images, a.size_px);
+          image_seed[mixes[m]] = c.entry.seed;
+          break;
+        }
+    }
+
+    // report.md
+    std::ostringstream md;
+    md << "# " << a.title << "\n\n";
+    md << "*Generated by `sfrscc_report`; do not edit by hand: regenerate with `launch_free_scripts/validate.sh` "
+          "(hand-written notes belong in `notes.md` next to this file, inserted in section 7).*\n\n";
+
+    md << "## 1. How this report was produced\n\n";
+    md << "- command: `" << command_line(argc, argv) << "`\n";
+    md << "- date: " << utc_now() << "\n";
+    md << "- program version: " << io::default_program_version() << "\n";
+    md << "- machine: " << std::thread::hardware_concurrency() << " hardware threads\n";
+    md << "- casts: " << casts.size() << " cast files under `" << a.casts << "`, "
+       << std::count_if(casts.begin(), casts.end(), [](const CastResult& c) { return c.finished; }) << " finished\n";
+    double total_wall_s = 0;
+    size_t with_wall = 0;
+    for (const auto& c : casts)
+      if (c.wall_time_s >= 0) total_wall_s += c.wall_time_s, ++with_wall;
+    md << "- wall time of the casts: " << (with_wall ? duration(total_wall_s) : std::string("n/a")) << " in total over the "
+       << with_wall << " cast files that recorded it (`/metadata/wall_time_s`)\n";
+    md << "- orientation numbers: recomputed here from the fibres of each final state with the analysis library "
+          "(direct η = ⟨|cos θ_i|⟩; virtual inductive η = 0.895·α_i^0.542, ρ = "
+       << analysis::kDefaultTransverseResponse << "); the last column compares them with what the cast stored in "
+          "`/final/orientation`\n";
+    md << "- files: [predictions.csv](predictions.csv) (one row per finished cast), [statistics.csv](statistics.csv), "
+          "`theta_<mix>.csv`, `images/`\n\n";
+    md << "| mix | seed | state | sim time (s) | fibres | snapshots | wall time | threads | created (UTC) | cast program | "
+          "max rel. diff. to stored η |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& c : casts) {
+      md << "| " << c.entry.mix << " | " << c.entry.seed << " | " << (c.finished ? "finished" : "**unfinished** (excluded)")
+         << " | " << (c.time_s >= 0 ? fixed(c.time_s, 3) : std::string("—")) << " | "
+         << (c.finished ? std::to_string(c.fibre_count) : std::string("—")) << " | " << c.snapshots << " | "
+         << duration(c.wall_time_s) << " | " << (c.threads > 0 ? fixed(c.threads, 0) : std::string("n/a")) << " | "
+         << c.created_utc << " | " << c.program_version << " | ";
+      if (!c.finished) md << "—";
+      else if (c.stored_max_relative_difference < 0) md << "not stored";
+      else {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.1e", c.stored_max_relative_difference);
+        md << b;
+      }
+      md << " |\n";
+      if (!c.finished)
+        caveats.push_back("cast `" + c.entry.path + "` is unfinished (no `/final`) and is left out of every statistic");
+      else if (c.stored_max_relative_difference > 1e-9)
+        caveats.push_back("cast `" + c.entry.path + "`: the recomputed η differ from the stored ones by up to " +
+                          fixed(100 * c.stored_max_relative_difference, 3) + " %");
+    }
+    md << "\n";
+
+    md << "## 2. Single-contact and analytic suite\n\n" << ctest_section(a.ctest_log, caveats);
+    md << "## 3. Slump flow\n\n" << slump_section(a.slump, caveats);
+
+    md << "## 4. C1 against its experiment\n\n";
+    md << "Reference values: Table 4 of the reference paper. The experimental specimens C1-A and C1-B were read by the "
+          "inductive method, so they are compared with the simulated **virtual inductive** η; the paper's own simulation "
+          "reports a direct ⟨|cos θ|⟩, compared with the simulated **direct** η. Errors are (simulated mean − reference) / "
+          "reference.\n\n";
+    const auto c1 = std::find_if(stats.begin(), stats.end(), [](const MixStatistics& s) { return is_c1(s.mix); });
+    if (c1 == stats.end() || c1->n == 0) {
+      md << "**No finished cast of mix c1**: nothing to compare.\n\n";
+      caveats.push_back("no finished cast of mix c1: the calibration cannot be checked");
+    } else {
+      md << "Simulation: n = " << c1->n << " finished casts of mix " << c1->mix << " (mean ± sample sd).\n\n";
+      md << "| axis | simulated inductive η | C1-A | error | C1-B | error | mean of C1-A, C1-B | error |\n";
+      md << "|---|---|---|---|---|---|---|---|\n";
+      for (int i = 0; i < 3; ++i) {
+        const double sim = c1->mean[3 + i], A = kC1ExperimentA[i], B = kC1ExperimentB[i], AB = 0.5 * (A + B);
+        md << "| " << kAxis[i] << " | " << mean_sd(*c1, 3 + i) << " | " << fixed(A, 4) << " | " << signed_percent((sim - A) / A)
+           << " | " << fixed(B, 4) << " | " << signed_percent((sim - B) / B) << " | " << fixed(AB, 4) << " | "
+           << signed_percent((sim - AB) / AB) << " |\n";
+      }
+      md << "\n| axis | simulated direct η | paper's simulation (direct) | error |\n|---|---|---|---|\n";
+      for (int i = 0; i < 3; ++i) {
+        const double sim = c1->mean[i], P = kC1PaperSimulation[i];
+        md << "| " << kAxis[i] << " | " << mean_sd(*c1, i) << " | " << fixed(P, 4) << " | " << signed_percent((sim - P) / P) << " |\n";
+      }
+      md << "\n";
+      if (c1->n < 2) caveats.push_back("mix c1 has a single finished cast: no scatter between seeds");
+    }
+
+    md << "## 5. C2 and C3 predictions\n\n";
+    md << "These numbers are predictions: they were produced by the model calibrated on C1 only and written before any "
+          "comparison. **No experimental values for C2 or C3 are known to the project.** Mean ± sample sd over the "
+          "finished casts of each mix (n − 1; n/a for n = 1).\n\n";
+    md << "| mix | n | direct η_x | direct η_y | direct η_z | inductive η_x | inductive η_y | inductive η_z |\n";
+    md << "|---|---|---|---|---|---|---|---|\n";
+    size_t predicted = 0;
+    for (const auto& s : stats) {
+      if (is_c1(s.mix)) continue;
+      ++predicted;
+      md << "| " << s.mix << " | " << s.n;
+      for (int q = 0; q < 6; ++q) md << " | " << (s.n > 0 ? mean_sd(s, q) : std::string("—"));
+      md << " |\n";
+      if (s.n == 0) caveats.push_back("mix " + s.mix + " has no finished cast");
+      else if (s.n == 1) caveats.push_back("mix " + s.mix + " has a single finished cast: no scatter between seeds");
+    }
+    if (predicted == 0) md << "| (no mix other than c1) | | | | | | | |\n";
+    md << "\n";
+
+    md << "## 6. Images per mix\n\n";
+    md << "For each mix: the Fig. 7-style per-region orientation ellipses from the top and the side and the 3D fibre "
+          "view of one representative cast (the lowest finished seed), and the θ distribution per axis pooled over "
+          "all its finished casts (fractions per 5° bin; the black curve is the isotropic distribution, cos a − cos b).\n\n";
+    for (const auto& m : mixes) {
+      md << "### " << m << "\n\n";
+      if (!cast_images.count(m)) {
+        md << "No finished cast.\n\n";
+        continue;
+      }
+      md << "Representative cast: seed " << image_seed[m] << ". θ fractions: [theta_" << m << ".csv](theta_" << m << ".csv).\n\n";
+      const char* captions[3] = {"top view", "side view", "3D fibres"};
+      for (size_t k = 0; k < cast_images[m].size() && k < 3; ++k)
+        md << "![" << m << " seed " << image_seed[m] << ", " << captions[k] << "](" << cast_images[m][k] << ")\n";
+      md << "\n![" << m << ", θ distribution](" << chart_image[m] << ")\n\n";
+    }
+
+    md << "## 7. What is not met, and caveats\n\n";
+    if (!a.notes.empty()) {
+      md << read_text(a.notes, "the notes");
+      md << "\n\n";
+    } else {
+      md << "> **PLACEHOLDER — to be written by the calibrating engineer.** Put the assessment (targets met and not "
+            "met, calibration choices, limitations) in `notes.md` next to this report; `validate.sh` passes it with "
+            "`--notes` and it replaces this paragraph verbatim.\n\n";
+    }
+    md << "Found automatically by `sfrscc_report`:\n\n";
+    if (caveats.empty()) md << "- nothing (every cast finished, every test passed, every input readable)\n";
+    for (const auto& c : caveats) md << "- " << c << "\n";
+    write_text(out / "report.md", md.str());
+    std::cout << (out / "report.md").string() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "sfrscc_report: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace sfrscc::apps
