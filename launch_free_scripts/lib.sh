@@ -51,11 +51,22 @@ build_tree() {
 # under them; SFRSCC_BUILD_DIR names it).
 prepare() {
   if [[ "${SFRSCC_NO_BUILD:-0}" == 1 ]]; then
-    [[ -d "$SFRSCC_BUILD/devel/lib/sfrscc_dem" ]] && return 0
-    sfrscc_log "SFRSCC_NO_BUILD=1 but $SFRSCC_BUILD/devel/lib/sfrscc_dem does not exist (build first)"
+    [[ -d "$SFRSCC_BUILD/devel/lib/sfrscc_dem" || -d "$SFRSCC_BUILD/bin" ]] && return 0
+    sfrscc_log "SFRSCC_NO_BUILD=1 but $SFRSCC_BUILD has neither devel/lib/sfrscc_dem nor bin (build first)"
     return 1
   fi
   ensure_deps && build_tree "$SFRSCC_BUILD"
+}
+
+# sfrscc_exe NAME: the path of program NAME in the build tree: devel/lib/sfrscc_dem with ROS,
+# bin/ in a tree configured with -DSFRSCC_WITH_ROS=OFF. Fails (with a message) if neither.
+sfrscc_exe() {
+  local d
+  for d in "$SFRSCC_BUILD/devel/lib/sfrscc_dem" "$SFRSCC_BUILD/bin"; do
+    [[ -x "$d/$1" ]] && { echo "$d/$1"; return 0; }
+  done
+  sfrscc_log "no program $1 in $SFRSCC_BUILD (devel/lib/sfrscc_dem or bin)"
+  return 1
 }
 
 # ros_env: the devel space of the build (not set -u safe, so sourced with nounset off).

@@ -22,10 +22,8 @@ while [[ $# -gt 0 ]]; do
     *) echo "slump.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
-ensure_deps
-build_tree "$SFRSCC_BUILD"
-exe="$SFRSCC_BUILD/devel/lib/sfrscc_dem/sfrscc_slump"
-[[ -x "$exe" ]] || exe="$SFRSCC_BUILD/bin/sfrscc_slump"
+prepare   # SFRSCC_NO_BUILD=1: the build tree as it is (validate.sh, tests)
+exe="$(sfrscc_exe sfrscc_slump)"
 base="$SFRSCC_SRC/launch_free_scripts/scenarios/slump.yaml"
 mkdir -p "$out"
 runs=()

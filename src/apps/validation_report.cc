@@ -46,7 +46,9 @@ constexpr const char* kHelp =
     "  --notes FILE      Markdown inserted verbatim as the report's \"not met / caveats\" section\n"
     "  --title T         the report's title\n"
     "  --size PX         size of the rendered cast images (default: the scenario's image_size_px)\n"
-    "  --has-final FILE  no report: exit 0 if the cast file has a final state, 1 if not, 2 if unreadable\n"
+    "  --has-final FILE  no report: prints \"final\" and exits 0 if the cast file has a final state; else\n"
+    "                    prints \"restartable\" (it has a restart state: sfrscc_cast --restart continues it)\n"
+    "                    or \"unfinished\" and exits 1; exits 2 if the file cannot be read\n"
     "\n"
     "The orientation numbers are recomputed from each final state's fibres (direct <|cos theta|> and\n"
     "the virtual inductive test); a cast without a final state is listed as unfinished and left out of\n"
@@ -511,9 +513,16 @@ std::string ctest_section(const std::string& log_path, std::vector<std::string>&
   return md.str();
 }
 
+// For scripts (validate.sh): one word on stdout, and the exit code.
 int has_final_main(const std::string& path) {
   try {
-    return io::CastFileReader(path).has_final() ? 0 : 1;
+    const io::CastFileReader reader(path);
+    if (reader.has_final()) {
+      std::cout << "final\n";
+      return 0;
+    }
+    std::cout << (reader.has_restart() ? "restartable\n" : "unfinished\n");
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "sfrscc_report: " << e.what() << "\n";
     return 2;

@@ -86,7 +86,9 @@ std::vector<std::pair<std::string, std::string>> parse_flat_json(const std::stri
 
 // sfrscc_report --out DIR --casts ROOT [--slump DIR]... [--ctest-log FILE] [--notes FILE]
 //               [--title T] [--size PX]
-// sfrscc_report --has-final FILE     exit 0 if FILE has /final, 1 if not, 2 if unreadable
+// sfrscc_report --has-final FILE     prints "final" and exits 0 if FILE has /final; else prints
+//                                    "restartable" (it has /restart) or "unfinished" and exits 1;
+//                                    exits 2 if FILE cannot be read
 // Errors: one line on stderr; returns 2 for a usage error, a missing ROOT or no cast files,
 // 1 for a failure (an unreadable cast file, named), 0 after printing the report's path.
 int report_main(int argc, const char* const* argv);

@@ -26,3 +26,13 @@ sfrscc_add_gtest(report_test
   SOURCES report_test.cc
   LIBS sfrscc_cast_lib
   LABELS apps)
+
+# launch_free_scripts/validate.sh on this tree as it is (tiny casts, seconds).
+sfrscc_add_gtest(validate_script_test
+  SOURCES validate_script_test.cc
+  LABELS apps scripts)
+target_include_directories(validate_script_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(validate_script_test PRIVATE
+  SFRSCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SFRSCC_BUILD_TREE="${CMAKE_BINARY_DIR}")
+add_dependencies(validate_script_test sfrscc_cast sfrscc_report)

@@ -3,6 +3,7 @@
 // the suite; then the report's files are checked against the cast files and hand computations.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,16 +48,17 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
   return rows;
 }
 
-int run(std::vector<std::string> args, std::string* err = nullptr) {
+int run(std::vector<std::string> args, std::string* err = nullptr, std::string* out = nullptr) {
   args.insert(args.begin(), "sfrscc_report");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
   const int rc = report_main(int(argv.size()), argv.data());
-  ::testing::internal::GetCapturedStdout();
+  const std::string o = ::testing::internal::GetCapturedStdout();
   const std::string e = ::testing::internal::GetCapturedStderr();
   if (err) *err = e;
+  if (out) *out = o;
   return rc;
 }
 
@@ -274,8 +276,25 @@ TEST_F(Report, OtherSectionsComeFromTheirInputs) {
 
 TEST_F(Report, HasFinalQuery) {
   ASSERT_EQ(rc_, 0);
-  EXPECT_EQ(run({"--has-final", (*root_ / "c1" / "seed1" / "cast.h5").string()}), 0);
-  EXPECT_EQ(run({"--has-final", (*root_ / "cx" / "seed7" / "cast.h5").string()}), 1);
+  std::string out;
+  EXPECT_EQ(run({"--has-final", (*root_ / "c1" / "seed1" / "cast.h5").string()}, nullptr, &out), 0);
+  EXPECT_EQ(out, "final\n");
+  EXPECT_EQ(run({"--has-final", (*root_ / "cx" / "seed7" / "cast.h5").string()}, nullptr, &out), 1);
+  EXPECT_EQ(out, "unfinished\n");  // written without a restart state
+  // A cast stopped in the middle keeps a restart state.
+  const fs::path stopped = test_scenes::fresh_dir("report_test", "stopped");
+  {
+    const io::Scenario s = io::parse_scenario(tiny_with_seed(1), "tiny.yaml");
+    Cast cast(s, io::to_yaml(s));
+    RunOptions opt;
+    opt.out_dir = stopped.string();
+    std::atomic<bool> stop{false};
+    opt.on_step_block = [&](const Cast&) { stop = true; };
+    ASSERT_TRUE(run_cast(cast, opt, &stop).interrupted);
+  }
+  EXPECT_EQ(run({"--has-final", (stopped / "cast.h5").string()}, nullptr, &out), 1);
+  EXPECT_EQ(out, "restartable\n");
+  fs::remove_all(stopped);
   std::string err;
   EXPECT_EQ(run({"--has-final", (*root_ / "nope.h5").string()}, &err), 2);
   EXPECT_NE(err.find("nope.h5"), std::string::npos) << err;
