@@ -22,8 +22,9 @@ sfrscc_add_gtest(config_test
   LIBS sfrscc_cast_lib
   LABELS apps)
 
+# With OSMesa's own framebuffer records suppressed, so leak checking can stay on for our code.
 sfrscc_add_gtest(report_test
-  SOURCES report_test.cc
+  SOURCES report_test.cc ../render/lsan_suppressions.cc
   LIBS sfrscc_cast_lib
   LABELS apps)
 
