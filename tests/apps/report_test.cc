@@ -1,6 +1,7 @@
 // sfrscc_report (apps::report_main): three tiny casts in a ROOT/<mix>/seed<N>/ layout (mix c1
-// with seeds 1 and 2, mix cx with seed 5) plus an unfinished cast file (cx seed 7), run once for
-// the suite; then the report's files are checked against the cast files and hand computations.
+// with seeds 1 and 2, mix cx with seed 5) plus an unfinished cast file (cx seed 7) and one run of
+// the report, once per process; then one test checks its files against the cast files and hand
+// computations (the checks are separate functions, each failure names its check).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -92,7 +93,7 @@ std::string fixed4(double v) {
   return b;
 }
 
-class Report : public ::testing::Test {
+class ValidationReport : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = new fs::path(test_scenes::fresh_dir("report_test", "root"));
@@ -132,17 +133,26 @@ class Report : public ::testing::Test {
     delete root_;
     delete out_;
   }
+  // The checks of the one run (one test: the casts are run once per process, and ctest runs
+  // every test in its own process).
+  void PredictionsCsvHasTheColumnsAndTheCastsNumbers();
+  void MeanAndSampleSdMatchAHandComputation();
+  void ThetaFractionsSumToOnePerAxis();
+  void ImagesExistWithTheirSizeAndAreNotBlank();
+  void UnfinishedCastIsListedAndExcluded();
+  void OtherSectionsComeFromTheirInputs();
+  void HasFinalQuery();
   static fs::path* root_;
   static fs::path* out_;
   static int rc_;
   static std::string err_;  // sfrscc_report's stderr of the suite's run
 };
-fs::path* Report::root_ = nullptr;
-fs::path* Report::out_ = nullptr;
-int Report::rc_ = -1;
-std::string Report::err_;
+fs::path* ValidationReport::root_ = nullptr;
+fs::path* ValidationReport::out_ = nullptr;
+int ValidationReport::rc_ = -1;
+std::string ValidationReport::err_;
 
-TEST_F(Report, PredictionsCsvHasTheColumnsAndTheCastsNumbers) {
+void ValidationReport::PredictionsCsvHasTheColumnsAndTheCastsNumbers() {
   ASSERT_EQ(rc_, 0) << err_;
   const auto rows = read_csv(*out_ / "predictions.csv");
   ASSERT_EQ(rows.size(), 4u);  // header + the three finished casts (not the unfinished seed 7)
@@ -178,7 +188,7 @@ TEST_F(Report, PredictionsCsvHasTheColumnsAndTheCastsNumbers) {
   }
 }
 
-TEST_F(Report, MeanAndSampleSdMatchAHandComputation) {
+void ValidationReport::MeanAndSampleSdMatchAHandComputation() {
   ASSERT_EQ(rc_, 0);
   const std::string md = read_text(*out_ / "report.md");
   std::vector<CastResult> c1;
@@ -212,7 +222,7 @@ TEST_F(Report, MeanAndSampleSdMatchAHandComputation) {
   EXPECT_NE(md.find("No experimental values for C2 or C3"), std::string::npos);
 }
 
-TEST_F(Report, ThetaFractionsSumToOnePerAxis) {
+void ValidationReport::ThetaFractionsSumToOnePerAxis() {
   ASSERT_EQ(rc_, 0);
   for (const std::string mix : {"c1", "cx"}) {
     const auto rows = read_csv(*out_ / ("theta_" + mix + ".csv"));
@@ -232,7 +242,7 @@ TEST_F(Report, ThetaFractionsSumToOnePerAxis) {
   }
 }
 
-TEST_F(Report, ImagesExistWithTheirSizeAndAreNotBlank) {
+void ValidationReport::ImagesExistWithTheirSizeAndAreNotBlank() {
   ASSERT_EQ(rc_, 0);
   const std::string md = read_text(*out_ / "report.md");
   auto check = [&](const std::string& rel, int w, int h) {
@@ -255,7 +265,7 @@ TEST_F(Report, ImagesExistWithTheirSizeAndAreNotBlank) {
   EXPECT_FALSE(fs::exists(*out_ / "images" / "c1_seed2_top.png"));  // the lowest seed only
 }
 
-TEST_F(Report, UnfinishedCastIsListedAndExcluded) {
+void ValidationReport::UnfinishedCastIsListedAndExcluded() {
   ASSERT_EQ(rc_, 0);
   const std::string md = read_text(*out_ / "report.md");
   EXPECT_NE(md.find("| cx | 7 | **unfinished** (excluded)"), std::string::npos) << md;
@@ -263,7 +273,7 @@ TEST_F(Report, UnfinishedCastIsListedAndExcluded) {
   EXPECT_EQ(read_text(*out_ / "predictions.csv").find("cx,7"), std::string::npos);
 }
 
-TEST_F(Report, OtherSectionsComeFromTheirInputs) {
+void ValidationReport::OtherSectionsComeFromTheirInputs() {
   ASSERT_EQ(rc_, 0);
   const std::string md = read_text(*out_ / "report.md");
   EXPECT_NE(md.find("2 of 3 tests passed"), std::string::npos);
@@ -274,7 +284,7 @@ TEST_F(Report, OtherSectionsComeFromTheirInputs) {
   for (const char* s : {"## 1.", "## 2.", "## 3.", "## 4.", "## 5.", "## 6.", "## 7."}) EXPECT_NE(md.find(s), std::string::npos) << s;
 }
 
-TEST_F(Report, HasFinalQuery) {
+void ValidationReport::HasFinalQuery() {
   ASSERT_EQ(rc_, 0);
   std::string out;
   EXPECT_EQ(run({"--has-final", (*root_ / "c1" / "seed1" / "cast.h5").string()}, nullptr, &out), 0);
@@ -300,7 +310,39 @@ TEST_F(Report, HasFinalQuery) {
   EXPECT_NE(err.find("nope.h5"), std::string::npos) << err;
 }
 
-TEST(ReportErrors, NoCastsOrNoRootExitWith2) {
+TEST_F(ValidationReport, EveryOutputOfOneRun) {
+  ASSERT_EQ(rc_, 0) << err_;
+  {
+    SCOPED_TRACE("PredictionsCsvHasTheColumnsAndTheCastsNumbers");
+    PredictionsCsvHasTheColumnsAndTheCastsNumbers();
+  }
+  {
+    SCOPED_TRACE("MeanAndSampleSdMatchAHandComputation");
+    MeanAndSampleSdMatchAHandComputation();
+  }
+  {
+    SCOPED_TRACE("ThetaFractionsSumToOnePerAxis");
+    ThetaFractionsSumToOnePerAxis();
+  }
+  {
+    SCOPED_TRACE("ImagesExistWithTheirSizeAndAreNotBlank");
+    ImagesExistWithTheirSizeAndAreNotBlank();
+  }
+  {
+    SCOPED_TRACE("UnfinishedCastIsListedAndExcluded");
+    UnfinishedCastIsListedAndExcluded();
+  }
+  {
+    SCOPED_TRACE("OtherSectionsComeFromTheirInputs");
+    OtherSectionsComeFromTheirInputs();
+  }
+  {
+    SCOPED_TRACE("HasFinalQuery");
+    HasFinalQuery();
+  }
+}
+
+TEST(ValidationReportErrors, NoCastsOrNoRootExitWith2) {
   const fs::path empty = test_scenes::fresh_dir("report_test", "empty");
   fs::create_directories(empty / "c1" / "seed1");  // a seed folder without cast.h5
   std::string err;
@@ -315,7 +357,7 @@ TEST(ReportErrors, NoCastsOrNoRootExitWith2) {
   fs::remove_all(empty);
 }
 
-TEST(ReportErrors, UnreadableCastFileIsNamed) {
+TEST(ValidationReportErrors, UnreadableCastFileIsNamed) {
   const fs::path root = test_scenes::fresh_dir("report_test", "garbage");
   fs::create_directories(root / "m" / "seed3");
   const std::string bad = (root / "m" / "seed3" / "cast.h5").string();
@@ -326,7 +368,7 @@ TEST(ReportErrors, UnreadableCastFileIsNamed) {
   fs::remove_all(root);
 }
 
-TEST(ReportParts, CtestLogAndStatisticsHelpers) {
+TEST(ValidationReportParts, CtestLogAndStatisticsHelpers) {
   const auto t = parse_ctest_log(
       "  1/171 Test   #1: CoreContact.Normal ..........   Passed    0.02 sec\n"
       "  2/171 Test   #2: CoreContact.Tangent .........***Failed    0.50 sec\n"
