@@ -6,6 +6,7 @@ sfrscc_add_gtest(sfrscc_render_test
     camera_test.cc
     renderer_test.cc
     views_test.cc
+    chart_test.cc
     lsan_suppressions.cc
   LIBS sfrscc_render
   LABELS render)
