@@ -1,17 +1,16 @@
 #!/usr/bin/env bash
 # The slump-flow check (EN 12350-8, validation.md "Fresh-concrete tests"): installs what is
 # missing, builds, runs sfrscc_slump on the reference parameter set and on the Roussel &
-# Coussot sweep (contact laws derived from tau0 = 15, 35, 80 Pa through the scenario's
+# Coussot sweep (the reference, tau0 = 15 Pa, again with tau0 = 35 and 80 Pa through the scenario's
 # physical-input path), one run after the other, and prints a table.
-# usage: launch_free_scripts/slump.sh [--out DIR] [--threads N] [--only reference|sweep] [--tau0 "15 35 80"]
+# usage: launch_free_scripts/slump.sh [--out DIR] [--threads N] [--only reference|sweep] [--tau0 "35 80"]
 # Each run takes a few minutes on one core (README "Slump flow").
 set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 out="$SFRSCC_SRC/out/slump"
 threads=1
 only=""
-taus="15 35 80"
-viscosity_Pa_s=50   # plastic viscosity given with tau0 (both or neither: scenario rule)
+taus="35 80"   # with the reference (tau0 = 15 Pa): three values over 15-80 Pa
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -35,9 +34,11 @@ if [[ "$only" != "reference" ]]; then
   for tau in $taus; do
     tag="tau0_${tau}"
     scen="$out/slump_${tag}.yaml"
-    # The reference scenario with the physical rheology inputs (a contact section appended).
-    sed "s/^name: slump_reference/name: slump_${tag}/" "$base" > "$scen"
-    printf 'contact:\n  paste_yield_stress_Pa: %s\n  plastic_viscosity_Pa_s: %s\n' "$tau" "$viscosity_Pa_s" >> "$scen"
+    # The reference scenario (the calibrated set: tau0 15 Pa, mu_p 120 Pa s through Love-Weber)
+    # with its paste yield stress replaced; mu_p and every other law kept.
+    grep -q '^  paste_yield_stress_Pa:' "$base" || { echo "slump.sh: $base has no contact.paste_yield_stress_Pa" >&2; exit 2; }
+    sed -e "s/^name: slump_reference/name: slump_${tag}/" \
+        -e "s/^  paste_yield_stress_Pa: *[0-9.eE+-]*/  paste_yield_stress_Pa: ${tau}/" "$base" > "$scen"
     OMP_NUM_THREADS="$threads" "$exe" --scenario "$scen" --out "$out/$tag" --threads "$threads"
     runs+=("$out/$tag")
   done

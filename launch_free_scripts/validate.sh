@@ -100,7 +100,7 @@ if [[ $skip_tests -eq 0 ]]; then
 fi
 
 # b. Slump flow; skipped when every run of slump.sh already has its slump.json.
-slump_runs=(reference tau0_15 tau0_35 tau0_80)
+slump_runs=(reference tau0_35 tau0_80)
 if [[ $skip_slump -eq 0 ]]; then
   have=1
   for r in "${slump_runs[@]}"; do [[ -f "$runs/slump/$r/slump.json" ]] || have=0; done
@@ -147,8 +147,9 @@ reap_one() {
     failed+=("${label[$pid]}")
   fi
 }
-for mix in "${mix_list[@]}"; do
-  for ((seed = 1; seed <= seeds; ++seed)); do
+# Seed by seed, every mix in turn: a validation cut short has as many seeds of each mix.
+for ((seed = 1; seed <= seeds; ++seed)); do
+  for mix in "${mix_list[@]}"; do
     dir="$runs/casts/$mix/seed$seed"
     h5="$dir/cast.h5"
     args=()

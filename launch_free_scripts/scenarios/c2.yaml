@@ -1,6 +1,6 @@
 # Mix C2 of the reference paper: the 150 mm cube cast with 90 kg/m³ of 4D hooked-end steel
-# fibres (Table 1). Keys, units and ranges: reference.yaml. Contact laws: the engine defaults
-# (src/core/params.h), one parameter set for all three mixes (no mix-specific tuning).
+# fibres (Table 1). Keys, units and ranges: reference.yaml. Contact laws and pour: the
+# calibrated set below, one for all three mixes (no mix-specific tuning).
 name: c2
 seed: 1
 threads: 0
@@ -32,6 +32,16 @@ fibre:                              # Table 2; hook shape: model.md §1 (three b
   count_convention: straight_wire   # 1460 fibres in the cube
   count: auto
 
+contact:                            # the calibrated parameter set (issue 7; launch_free_scripts/calibrate.sh), the same
+                                    # for every mix and for the slump flow (scenarios/slump.yaml); keys not given: engine defaults
+  paste_yield_stress_Pa: 15         # tau0 and mu_p of the paste (Love-Weber, model.md §2): bond_s, C_s of the element laws;
+  plastic_viscosity_Pa_s: 120       # the slump flow: SF 600-750 mm and T500 2-5 s (tests/validation/report.md)
+  ball_ball: {kelvin: {k_n_N_per_m: 1.0e4, c_n_N_s_per_m: 5.0}}  # fresh concrete does not bounce: zeta 0.49, e 0.17 (mean element)
+  ball_wall: {k_n_N_per_m: 1.0e4, c_n_N_s_per_m: 7.0}            # the same against the formwork (m* = m)
+  ball_clump: {c_n_N_s_per_m: 0.2}  # steel behind the paste: dashpots of the hard limits, zeta 0.1-0.2 (was e = 0.96)
+  clump_clump: {c_n_N_s_per_m: 0.1}
+  clump_wall: {c_n_N_s_per_m: 0.2}
+
 formwork:
   size_mm: [150, 150, 150]
   open_top: true
@@ -39,16 +49,16 @@ formwork:
 inlet:                              # central inlet above the mould (the paper's radial flow)
   centre_mm: [75, 75]
   height_mm: 300
-  radius_mm: 25
-  flow_rate_l_per_s: 1.0            # assumed (not given in the paper): the 3.375 L cube in ≈ 3.4 s
+  radius_mm: 60                     # calibrated on C1 (not given in the paper): the cube poured in one go,
+  flow_rate_l_per_s: 6.0            # as from a bucket (delivers ~3.4 L/s where it has room: poured in ~1 s)
   pour_volume_l: auto
   schedule: []
 
 time:
   dt_s: auto
-  max_time_s: 10
-  settle_kinetic_energy_J: 1.0e-5
-  settle_hold_s: 0.5
+  max_time_s: 6                     # at rest after ~3 s
+  settle_kinetic_energy_J: 1.0e-4   # ~5 mm/s rms for the cube's 8 kg; the fibres' orientation is frozen by then
+  settle_hold_s: 0.3
 
 output:
   snapshot_period_s: 0.1

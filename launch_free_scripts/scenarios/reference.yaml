@@ -9,7 +9,9 @@
 #      FILE:LINE: key 'section.key' = VALUE: allowed RANGE/TYPE
 #  - Required: name, mix (with activator_kg_per_m3 and fibres_kg_per_m3), formwork.size_mm,
 #    inlet (centre_mm, height_mm, radius_mm, flow_rate_l_per_s), time.max_time_s. Everything
-#    else has the default shown here.
+#    else has the default shown here, except where a comment names the engine default: the
+#    contact section and the settle keys hold the calibrated set of the shipped casts (issue 7,
+#    launch_free_scripts/calibrate.sh), so that this file stays the C1 scenario.
 #  - Frame: origin at a bottom corner of the formwork, x and y along the floor edges, z up
 #    (the pouring direction, paper §3.1).
 #  - The cast file stores the resolved scenario (every key explicit) under /scenario.
@@ -74,12 +76,12 @@ contact:
   # c_s_N_s_per_m of tangential_ball_ball and tangential_ball_wall, from τ0 = 0.405 φZ F_y/D²
   # and μ_p = φZ(4C_s + C_n)/(5πD) with D the elements' mean diameter, φ their volume over the
   # poured volume, Z = 6 and C_n the element–element Kelvin dashpot (C_s >= 0).
-  paste_yield_stress_Pa: null       # null | number in (0, 1e6] Pa: τ0 of the paste
-  plastic_viscosity_Pa_s: null      # null | number in (0, 1e6] Pa s: μ_p
+  paste_yield_stress_Pa: 15         # null | number in (0, 1e6] Pa: τ0 of the paste (engine default: null)
+  plastic_viscosity_Pa_s: 120       # null | number in (0, 1e6] Pa s: μ_p (engine default: null)
   ball_ball:                        # element–element: Fig. 5 six-zone normal law
     kelvin:                         # zone B; EITHER k_n_N_per_m + c_n_N_s_per_m
       k_n_N_per_m: 1.0e4
-      c_n_N_s_per_m: 0.5
+      c_n_N_s_per_m: 5.0            # engine default 0.5 (restitution 0.85); 5.0: e = 0.17
       # OR (not both forms): contact_time_s: number in (0, 10] s, restitution: number in (0, 1]
     k_aggregate_N_per_m: 1.0e5      # zone A (cores touch), k_a >> k_n
     bridge_yield_stress_Pa: 30      # number in [0, 1e6] Pa: τ0 of the paste bridge (zones C–E)
@@ -90,26 +92,26 @@ contact:
     bridge_tail_start_fraction: 0.6 # number in (0, 1): (S_D - 2δ_p) / (S_rup - 2δ_p)
   ball_wall:                        # element–formwork: Kelvin (the same two forms as ball_ball.kelvin)
     k_n_N_per_m: 1.0e4
-    c_n_N_s_per_m: 0.7
+    c_n_N_s_per_m: 7.0              # engine default 0.7
     # e.g. instead: contact_time_s: 0.002
     #               restitution: 0.3
   ball_clump:                       # element–fibre: Bingham normal law
     bond_n_N: 5.0e-5                # yield force of the slider
-    c_n_N_s_per_m: 0.02
+    c_n_N_s_per_m: 0.2              # the paste's dashpot and the hard limit's (engine default 0.02)
     k_num_N_per_m: 2000             # stiff numerical spring in series (return mapping)
     tension_fraction: 1             # number in [0, 1]: share of bond_n carried in tension (0: compression only)
     paste_film_mm: 0                # number in [0, 50] mm: paste film around the steel (ball–clump: the element's layer)
     k_hard_N_per_m: 1.0e4           # hard limit behind the paste: here the element's aggregate core
   clump_clump:                      # fibre–fibre: Bingham
     bond_n_N: 2.0e-5
-    c_n_N_s_per_m: 0.01
+    c_n_N_s_per_m: 0.1              # engine default 0.01
     k_num_N_per_m: 2000
     tension_fraction: 0
     paste_film_mm: 0.25
     k_hard_N_per_m: 5000            # the other steel wire
   clump_wall:                       # fibre–formwork: Bingham
     bond_n_N: 2.0e-5
-    c_n_N_s_per_m: 0.01
+    c_n_N_s_per_m: 0.2              # engine default 0.01
     k_num_N_per_m: 2000
     tension_fraction: 0
     paste_film_mm: 0.25
@@ -150,8 +152,8 @@ formwork:
 inlet:
   centre_mm: [75, 75]               # required. 2 numbers in [0, size_mm] mm: x, y over the mould
   height_mm: 300                    # required. number in (0, 100000] mm: inlet height above the floor
-  radius_mm: 25                     # required. number in (0, 10000] mm
-  flow_rate_l_per_s: 1.0            # required. number in (0, 1e6] L/s: rate from t = 0 on
+  radius_mm: 60                     # required. number in (0, 10000] mm
+  flow_rate_l_per_s: 6.0            # required. number in (0, 1e6] L/s: rate from t = 0 on
   pour_volume_l: auto               # auto (the formwork volume) | number in (0, 1e9] L: total poured
   # Optional changes of the rate, piecewise constant, strictly increasing t_s:
   # each {t_s: number in (0, 1e7] s, rate_l_per_s: number in [0, 1e6] L/s}. [] = constant rate.
@@ -161,9 +163,9 @@ inlet:
 time:
   dt_s: auto                        # auto (from the stiffest contact, model.md §3) | number in (0, 1] s;
                                     # a dt above the stable limit is refused with the limit
-  max_time_s: 10                    # required. number in (0, 1e7] s: simulated time limit
-  settle_kinetic_energy_J: 1.0e-5   # number in [0, 1e9] J: total kinetic energy below which ...
-  settle_hold_s: 0.5                # number in [0, 1e7] s: ... held this long after the pour = settled
+  max_time_s: 6                     # required. number in (0, 1e7] s: simulated time limit
+  settle_kinetic_energy_J: 1.0e-4   # number in [0, 1e9] J (default 1e-5): total kinetic energy below which ...
+  settle_hold_s: 0.3                # number in [0, 1e7] s (default 0.5): ... held this long after the pour = settled
 
 output:
   snapshot_period_s: 0.1            # number in (0, 1e7] s: HDF5 snapshot every this much simulated time

@@ -1,6 +1,6 @@
 # Slump-flow test (EN 12350-8) of the reference mix (C1's matrix): sfrscc_slump reads this
 # file (launch_free_scripts/slump.sh). Keys, units and ranges: reference.yaml. The contact laws
-# are the engine defaults (src/core/params.h), the parameter set the casts use; the test
+# are the calibrated set the casts use (the contact section of c1/c2/c3.yaml); the test
 # itself has no fibres (the matrix's rheology), so the fibre keys and mix.fibres_kg_per_m3
 # only set the mass that is NOT in the elements (the elements carry the non-fibre mass).
 # formwork and inlet are required by every scenario but unused by sfrscc_slump.
@@ -15,6 +15,16 @@ mix:                                # Table 1, kg/m³
 gradation:                          # cores: gravel 10–20 mm and sand 5–10 mm, granite
   paste_layer_mm: 3.0
   scale_density_to_mix: true
+
+contact:                            # the calibrated parameter set (issue 7; launch_free_scripts/calibrate.sh), the same
+                                    # for every mix and for the slump flow (scenarios/slump.yaml); keys not given: engine defaults
+  paste_yield_stress_Pa: 15         # tau0 and mu_p of the paste (Love-Weber, model.md §2): bond_s, C_s of the element laws;
+  plastic_viscosity_Pa_s: 120       # the slump flow: SF 600-750 mm and T500 2-5 s (tests/validation/report.md)
+  ball_ball: {kelvin: {k_n_N_per_m: 1.0e4, c_n_N_s_per_m: 5.0}}  # fresh concrete does not bounce: zeta 0.49, e 0.17 (mean element)
+  ball_wall: {k_n_N_per_m: 1.0e4, c_n_N_s_per_m: 7.0}            # the same against the formwork (m* = m)
+  ball_clump: {c_n_N_s_per_m: 0.2}  # steel behind the paste: dashpots of the hard limits, zeta 0.1-0.2 (was e = 0.96)
+  clump_clump: {c_n_N_s_per_m: 0.1}
+  clump_wall: {c_n_N_s_per_m: 0.2}
 
 formwork:                           # unused by sfrscc_slump
   size_mm: [150, 150, 150]

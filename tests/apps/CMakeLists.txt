@@ -21,6 +21,8 @@ sfrscc_add_gtest(config_test
   SOURCES config_test.cc
   LIBS sfrscc_cast_lib
   LABELS apps)
+target_compile_definitions(config_test PRIVATE
+  SFRSCC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/launch_free_scripts/scenarios")
 
 # With OSMesa's own framebuffer records suppressed, so leak checking can stay on for our code.
 sfrscc_add_gtest(report_test

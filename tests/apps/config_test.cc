@@ -7,6 +7,9 @@
 #include <string>
 
 #include "apps/cast.h"
+#include "core/contact_laws.h"
+#include "core/fibre_geometry.h"
+#include "io/scenario.h"
 #include "tiny_scenario.h"
 
 namespace sfrscc::apps {
@@ -64,6 +67,43 @@ TEST(WorldConfigFrom, PhysicalRheologySetsTheShearElementsByLoveWeber) {
   EXPECT_EQ(raw.cfg.sfrscc.tangential_ball_ball.bond_s_N, core::BinghamHookeParams{}.bond_s_N);
   EXPECT_EQ(raw.cfg.sfrscc.tangential_ball_ball.c_s_N_s_per_m, core::BinghamHookeParams{}.c_s_N_s_per_m);
   EXPECT_NE(raw.cfg.sfrscc.tangential_ball_ball.bond_s_N, t.bond_s_N);
+}
+
+// The calibrated set the shipped casts use (scenarios/c1.yaml, issue 7): the rheology reaches the
+// shear elements through Love-Weber, and the contacts dissipate as fresh concrete does (a lump
+// of concrete does not bounce) where the engine defaults nearly bounce elastically.
+TEST(CalibratedSet, ShippedC1DissipatesAndCarriesTheRheology) {
+  const io::Scenario s = io::load_scenario(std::string(SFRSCC_SCENARIO_DIR) + "/c1.yaml");
+  const double volume = s.formwork.size_m[0] * s.formwork.size_m[1] * s.formwork.size_m[2];
+  core::Rng rng(s.seed);
+  const double non_fibre = s.mix.total_kg_per_m3() - s.mix.fibres_kg_per_m3;
+  const core::ElementSet set = core::generate_elements(element_gradation_from(s), volume, non_fibre * volume, rng);
+  const core::WorldConfig cfg = world_config_from(s, set, volume);
+  const auto& p = cfg.sfrscc;
+  const double m_mean = set.total_mass_kg / double(set.size());
+  // Element pairs (m* = m/2) and element-formwork (m* = m): restitution 0.17 for the mean element.
+  const double e_bb = core::kelvin_restitution(0.5 * m_mean, p.ball_ball.kelvin);
+  const double e_bw = core::kelvin_restitution(m_mean, p.ball_wall);
+  EXPECT_GT(e_bb, 0.10);
+  EXPECT_LT(e_bb, 0.25);
+  EXPECT_GT(e_bw, 0.10);
+  EXPECT_LT(e_bw, 0.25);
+  EXPECT_GT(core::kelvin_restitution(0.5 * m_mean, core::KelvinParams{}), 0.8);  // the engine default
+  // The steel's hard limits: damping ratio c/(2 sqrt(k m*)) at the fibre's effective mass.
+  const core::FibreGeometry g = core::FibreGeometry::build(fibre_shape_from(s.fibre));
+  const double m_f = g.min_effective_mass_frozen_spin_kg;
+  auto zeta = [](double c, double k, double m) { return c / (2.0 * std::sqrt(k * m)); };
+  EXPECT_GT(zeta(p.ball_clump.c_n_N_s_per_m, p.ball_clump.k_hard_N_per_m, m_f), 0.1);
+  EXPECT_GT(zeta(p.clump_clump.c_n_N_s_per_m, p.clump_clump.k_hard_N_per_m, 0.5 * m_f), 0.1);
+  EXPECT_GT(zeta(p.clump_wall.c_n_N_s_per_m, p.clump_wall.k_hard_N_per_m, m_f), 0.1);
+  EXPECT_LT(zeta(core::BinghamParams{}.c_n_N_s_per_m, core::BinghamParams{}.k_hard_N_per_m, m_f), 0.05);
+  // tau0 = 15 Pa and mu_p = 120 Pa s come back from the shear elements.
+  double D = 0;
+  for (double r : set.outer_radius_m) D += 2 * r / double(set.size());
+  const double phi = set.outer_volume_m3 / volume;
+  EXPECT_NEAR(tau0_Pa(p.tangential_ball_ball.bond_s_N, D, phi, kLoveWeberCoordination), 15.0, 1e-9);
+  EXPECT_NEAR(mu_p_Pa_s(p.tangential_ball_ball.c_s_N_s_per_m, p.ball_ball.kelvin.c_n_N_s_per_m, D, phi,
+                        kLoveWeberCoordination), 120.0, 1e-9);
 }
 
 }  // namespace

@@ -144,7 +144,10 @@ TEST(Scenario, ShippedScenariosLoad) {
     EXPECT_NEAR(mixes[i]->mix.total_kg_per_m3(), 2420.0, 70.0);
     EXPECT_EQ(mixes[i]->formwork.size_m, (std::array<double, 3>{0.15, 0.15, 0.15}));
     EXPECT_EQ(mixes[i]->fibre.shape, FibreShape::kHooked4d);
-    EXPECT_EQ(mixes[i]->contact, ContactSection{});  // the engine defaults, one set for all mixes
+    // One calibrated parameter set for all mixes, and the same pour (issue 7: no mix-specific tuning).
+    EXPECT_EQ(mixes[i]->contact, c1.contact);
+    EXPECT_EQ(mixes[i]->inlet, c1.inlet);
+    EXPECT_EQ(mixes[i]->time, c1.time);
     EXPECT_EQ(mixes[i]->mix.component_kg_per_m3(MixComponent::kFibres), fibres[i]);
   }
   EXPECT_NEAR(c1.mix.total_kg_per_m3(), 2420.35, 1e-9);
@@ -158,9 +161,20 @@ TEST(Scenario, ShippedScenariosLoad) {
   ASSERT_TRUE(quick.fibre.count.has_value());
   EXPECT_EQ(*quick.fibre.count, 20);
   EXPECT_LE(quick.time.max_time_s, 1.0);  // a small cast: well under a minute
-  // The reference documents the defaults: apart from its name and the experimental values it
-  // is the C1 scenario, and its contact section is the engine's.
-  EXPECT_EQ(reference.contact, ContactSection{});
+  // The calibrated set (launch_free_scripts/calibrate.sh): the paste's rheology through
+  // Love–Weber, dissipative element contacts (restitution 0.17 for the mean element instead of
+  // the engine default's 0.85) and damped hard limits of the steel; every other law the engine's.
+  ContactSection calibrated;
+  calibrated.paste_yield_stress_Pa = 15.0;
+  calibrated.plastic_viscosity_Pa_s = 120.0;
+  calibrated.ball_ball.kelvin.c_n_N_s_per_m = 5.0;
+  calibrated.ball_wall.c_n_N_s_per_m = 7.0;
+  calibrated.ball_clump.c_n_N_s_per_m = 0.2;
+  calibrated.clump_clump.c_n_N_s_per_m = 0.1;
+  calibrated.clump_wall.c_n_N_s_per_m = 0.2;
+  EXPECT_EQ(c1.contact, calibrated);
+  // The reference documents every key: apart from its name it is the C1 scenario.
+  EXPECT_EQ(reference.contact, calibrated);
   // It also documents the optional slump_flow section (EN 12350-8 defaults), which casts leave out.
   ASSERT_TRUE(reference.slump_flow.has_value());
   EXPECT_EQ(*reference.slump_flow, SlumpFlowSection{});
@@ -177,7 +191,7 @@ TEST(Scenario, ShippedScenariosLoad) {
   EXPECT_EQ(slump.slump_flow->cone_height_m, 0.300);
   EXPECT_GE(slump.slump_flow->lift_time_s, 1.0);
   EXPECT_LE(slump.slump_flow->lift_time_s, 3.0);
-  EXPECT_EQ(slump.contact, ContactSection{});  // the casts' parameter set
+  EXPECT_EQ(slump.contact, c1.contact);  // the casts' parameter set
 }
 
 TEST(Scenario, SlumpFlowBadValuesNameKeyAndRange) {
