@@ -58,7 +58,13 @@ lw="  paste_yield_stress_Pa: 35
   plastic_viscosity_Pa_s: 100
 $damped"
 
-# The seven C1 candidates of session 3, in the order they were tried (README "Calibration"):
+# Session 3's undamped probes: a fibre glued to the paste, a viscous paste, a lower inlet.
+glued='  ball_clump: {bond_n_N: 1.0e-3, c_n_N_s_per_m: 0.02, k_num_N_per_m: 2000, tension_fraction: 1, paste_film_mm: 0, k_hard_N_per_m: 1.0e4}
+  tangential_ball_clump: {k_s_N_per_m: 2000, c_s_N_s_per_m: 0.02, bond_s_N: 6.0e-4}'
+viscous='  paste_yield_stress_Pa: 35
+  plastic_viscosity_Pa_s: 300'
+
+# The eleven C1 candidates of session 3, in the order they were tried (README "Calibration"):
 # the pour and the dissipation move the orientation; the fibre bond and the paste's tau0/mu_p
 # hardly do. "calibrated" is the shipped set (scenarios/c1.yaml as it is).
 calibrated_contact="$(/usr/bin/python3 -c '
@@ -66,22 +72,27 @@ import re, sys
 s = open(sys.argv[1]).read()
 m = re.search(r"^contact:[^\n]*\n((?:[ #][^\n]*\n|\n)*?)(?=^\S)", s, re.M)
 print(m.group(1).rstrip() if m else "")' "$scen_dir/c1.yaml")"
-names=(base fast damped damped_fast damped_dump damped_fast_lw damped_fast_bond calibrated)
-declare -A inlet_radius=([base]=25 [fast]=50 [damped]=25 [damped_fast]=50 [damped_dump]=60 [damped_fast_lw]=50 [damped_fast_bond]=50 [calibrated]=60)
-declare -A inlet_rate=([base]=1.0 [fast]=3.0 [damped]=1.0 [damped_fast]=3.0 [damped_dump]=6.0 [damped_fast_lw]=3.0 [damped_fast_bond]=3.0 [calibrated]=6.0)
-declare -A contact=([base]="" [fast]="" [damped]="$damped" [damped_fast]="$damped" [damped_dump]="$damped"
-                    [damped_fast_lw]="$lw" [damped_fast_bond]="$bonded" [calibrated]="$calibrated_contact")
+names=(base low_inlet glued viscous damped fast damped_fast damped_fast_lw damped_fast_bond damped_dump calibrated)
+declare -A inlet_radius=([base]=25 [low_inlet]=25 [glued]=25 [viscous]=25 [damped]=25 [fast]=50 [damped_fast]=50
+                         [damped_fast_lw]=50 [damped_fast_bond]=50 [damped_dump]=60 [calibrated]=60)
+declare -A inlet_rate=([base]=1.0 [low_inlet]=1.0 [glued]=1.0 [viscous]=1.0 [damped]=1.0 [fast]=3.0 [damped_fast]=3.0
+                       [damped_fast_lw]=3.0 [damped_fast_bond]=3.0 [damped_dump]=6.0 [calibrated]=6.0)
+declare -A inlet_height=([low_inlet]=165)   # mm; 300 otherwise
+declare -A contact=([base]="" [low_inlet]="" [glued]="$glued" [viscous]="$viscous" [damped]="$damped" [fast]=""
+                    [damped_fast]="$damped" [damped_fast_lw]="$lw" [damped_fast_bond]="$bonded" [damped_dump]="$damped"
+                    [calibrated]="$calibrated_contact")
 # The slump flow of element-law candidates (no fibres: the fibre keys do not matter there).
 slump_names=(damped lw35_100 lw20_100 calibrated)
 declare -A slump_contact=([damped]="$damped" [lw35_100]="$lw"
                           [lw20_100]="${lw/paste_yield_stress_Pa: 35/paste_yield_stress_Pa: 20}" [calibrated]="$calibrated_contact")
 
 # make_scenario BASE NAME OUT RADIUS RATE CONTACT: the base scenario with the candidate's inlet
+# (and inlet_height[NAME], 300 mm by default)
 # and contact section, no images, and the end at rest (kinetic energy < 1e-4 J for 0.3 s).
 make_scenario() {
-  /usr/bin/python3 - "$1" "$2" "$3" "$4" "$5" "$6" "$seed" <<'PY'
+  /usr/bin/python3 - "$1" "$2" "$3" "$4" "$5" "$6" "$seed" "${inlet_height[$2]:-300}" <<'PY'
 import re, sys
-base, name, dst, radius, rate, block, seed = sys.argv[1:]
+base, name, dst, radius, rate, block, seed, height = sys.argv[1:]
 s = open(base).read()
 def sub(pattern, repl, required=True):
     global s
@@ -89,6 +100,7 @@ def sub(pattern, repl, required=True):
     if n != 1 and required: sys.exit(f"calibrate.sh: '{pattern}' not found in {base}")
 sub(r"^name: .*$", f"name: calib_{name}")
 sub(r"^seed: .*$", f"seed: {seed}")
+sub(r"^(  height_mm:).*$", rf"\g<1> {height}")
 sub(r"^(  radius_mm:).*$", rf"\g<1> {radius}")
 sub(r"^(  flow_rate_l_per_s:).*$", rf"\g<1> {rate}")
 sub(r"^(  settle_kinetic_energy_J:) *[0-9.e+-]+", r"\g<1> 1.0e-4")
