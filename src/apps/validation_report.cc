@@ -294,7 +294,10 @@ double isotropic_fraction(double a_deg, double b_deg) {
 std::vector<CtestResult> parse_ctest_log(const std::string& text) {
   // "  1/171 Test   #1: name ........................   Passed    0.02 sec"
   // "  3/171 Test   #3: name ........................***Failed    0.10 sec"
-  static const std::regex line_re(R"(^\s*\d+/\d+\s+Test\s+#\d+:\s+(\S+)\s+\.*\s*\**([^*].*?)\s+([0-9.]+)\s+sec\s*$)");
+  // "  5/94 Test   #5: Sweep/Kelvin.Within1e3/BallWall_e10  # GetParam() = ... ...   Passed    0.12 sec"
+  // (a parameterised test: gtest's parameter text between the name and the padding). The status
+  // is what follows the last padding dot or failure asterisk.
+  static const std::regex line_re(R"(^\s*\d+/\d+\s+Test\s+#\d+:\s+(\S+)(.*)\s([0-9.]+)\s+sec\s*$)");
   std::vector<CtestResult> out;
   std::istringstream in(text);
   std::string line;
@@ -304,7 +307,11 @@ std::vector<CtestResult> parse_ctest_log(const std::string& text) {
     if (!std::regex_match(line, m, line_re)) continue;
     CtestResult t;
     t.name = m[1].str();
-    t.status = m[2].str();
+    const std::string middle = m[2].str();
+    const size_t mark = middle.find_last_of(".*");
+    std::string status = mark == std::string::npos ? middle : middle.substr(mark + 1);
+    const size_t b = status.find_first_not_of(" \t"), e = status.find_last_not_of(" \t");
+    t.status = b == std::string::npos ? std::string() : status.substr(b, e - b + 1);
     t.passed = t.status == "Passed";
     t.time_s = std::stod(m[3].str());
     out.push_back(t);

@@ -374,8 +374,14 @@ TEST(ValidationReportParts, CtestLogAndStatisticsHelpers) {
       "  2/171 Test   #2: CoreContact.Tangent .........***Failed    0.50 sec\n"
       "  3/171 Test   #3: Slow.Thing ..................***Timeout 600.01 sec\n"
       "  4/171 Test   #4: Off.Thing ...................***Not Run (Disabled)   0.00 sec\n"
-      "      Start   5: not a result line\n");
-  ASSERT_EQ(t.size(), 4u);
+      "      Start   5: not a result line\n"
+      // A parameterised test: gtest's parameter text between the name and ctest's padding.
+      "  6/171 Test   #6: Sweep/K.Within/e10  # GetParam() = 16-byte object <9A-99 B9-3F> ...   Passed    0.12 sec\n");
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_EQ(t[4].name, "Sweep/K.Within/e10");
+  EXPECT_EQ(t[4].status, "Passed");
+  EXPECT_TRUE(t[4].passed);
+  EXPECT_DOUBLE_EQ(t[4].time_s, 0.12);
   EXPECT_EQ(t[0].name, "CoreContact.Normal");
   EXPECT_TRUE(t[0].passed);
   EXPECT_DOUBLE_EQ(t[0].time_s, 0.02);
