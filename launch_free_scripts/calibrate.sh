@@ -27,8 +27,8 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 prepare
-bin="$SFRSCC_BUILD/devel/lib/sfrscc_dem"
-[[ -x "$bin/sfrscc_cast" ]] || bin="$SFRSCC_BUILD/bin"
+cast_exe="$(sfrscc_exe sfrscc_cast)"
+slump_exe="$(sfrscc_exe sfrscc_slump)"
 scen_dir="$SFRSCC_SRC/launch_free_scripts/scenarios"
 mkdir -p "$out"; out="$(cd "$out" && pwd)"
 
@@ -120,7 +120,7 @@ run_cast() {
   grep -q "virtual inductive" "$dir/cast.log" 2>/dev/null && return 0
   make_scenario "$scen_dir/c1.yaml" "$name" "$dir/scenario.yaml" "${inlet_radius[$name]}" "${inlet_rate[$name]}" "${contact[$name]}"
   [[ "$dry" == 1 ]] && return 0
-  OMP_NUM_THREADS="$threads" "$bin/sfrscc_cast" --scenario "$dir/scenario.yaml" --out "$dir" \
+  OMP_NUM_THREADS="$threads" "$cast_exe" --scenario "$dir/scenario.yaml" --out "$dir" \
     --threads "$threads" > "$dir/cast.log" 2>&1 || { sfrscc_log "$name: cast failed (see $dir/cast.log)"; return 1; }
 }
 run_slump() {
@@ -129,7 +129,7 @@ run_slump() {
   [[ -f "$dir/slump.json" ]] && return 0
   make_scenario "$scen_dir/slump.yaml" "$name" "$dir/scenario.yaml" 25 1.0 "${slump_contact[$name]}"
   [[ "$dry" == 1 ]] && return 0
-  OMP_NUM_THREADS="$threads" "$bin/sfrscc_slump" --scenario "$dir/scenario.yaml" --out "$dir" \
+  OMP_NUM_THREADS="$threads" "$slump_exe" --scenario "$dir/scenario.yaml" --out "$dir" \
     --threads "$threads" --no-h5 > "$dir/slump.log" 2>&1 || { sfrscc_log "$name: slump failed (see $dir/slump.log)"; return 1; }
 }
 
