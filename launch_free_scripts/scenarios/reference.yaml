@@ -138,6 +138,13 @@ contact:
     bond_s_N: 1.0e-5
   mu_inner: 0.7                     # number in [0, 10]: Coulomb μ where cores or steel touch
   mu_outer: 0.5                     # number in [0, 10]: Coulomb μ where only paste touches
+  mortar_drag:                      # the mortar between the elements as a drag on the fibres (core/mortar.h):
+                                    # fibres follow the elements' cloud-in-cell velocity field (Jeffery rotation);
+                                    # not in the paper; off by default (README "The mortar field")
+    viscosity_Pa_s: 0               # number in [0, 1e6] Pa s: slender-body drag 4 pi mu/(ln 2L/d + 0.5) per length; 0: off
+    cell_mm: 0                      # number in [0, 1000] mm: field grid spacing; 0: the elements' mean outer diameter
+    full_solid_fraction: 0.5        # number in (0, 2]: element volume fraction from which the drag is full
+    samples_per_fibre: 9            # integer in [2, 100000]: points along the fibre where the field is sampled
   linear_hooke:                     # model linear_hooke only (benchmark cases B1/B2)
     k_n_N_per_m: 1.0e4
     k_t_N_per_m: 2857.1428571428573 # number in [0, 1e12] N/m (default 2/7 k_n)
@@ -190,3 +197,5 @@ slump_flow:
   lift_time_s: 2                    # number in (0, 60] s: the cone rises by its height in this time (EN: 1–3 s)
   fill_settle_s: 1.5                # number in [0, 100] s: longest settling of the filled cone before the lift
   measure_diameter_mm: 500          # number in (0, 100000] mm: T500 is the time to reach this spread diameter
+  stop_spread_rate_mm_per_s: 1      # number in [0, 10000] mm/s: the flow has stopped when SF grew less than this over
+                                    # time.settle_hold_s (with the kinetic energy criterion); 0: energy only

@@ -36,7 +36,7 @@ inlet:                              # unused by sfrscc_slump
 
 time:
   dt_s: auto
-  max_time_s: 14                    # fill + lift + spread, simulated
+  max_time_s: 45                    # fill + lift + spread, simulated (the spread creeps: stopped at 25-35 s)
   settle_kinetic_energy_J: 1.0e-4   # stopped: total kinetic energy below this (≈ 4 mm/s rms for 13 kg) ...
   settle_hold_s: 0.3                # ... for this long after the cone is off
 
@@ -51,3 +51,4 @@ slump_flow:                         # EN 12350-8 Abrams cone
   lift_time_s: 2                    # EN 12350-8: lifted in 1–3 s
   fill_settle_s: 1.5
   measure_diameter_mm: 500          # T500
+  stop_spread_rate_mm_per_s: 1      # EN 12350-8 reads SF when the flow has stopped: SF grows < 1 mm/s

@@ -88,6 +88,8 @@ core::WorldConfig world_config_from(const io::Scenario& s, const core::ElementSe
   p.tangential_clump_wall = bh_from(c.tangential_clump_wall);
   p.mu_inner = c.mu_inner;
   p.mu_outer = c.mu_outer;
+  p.mortar_drag = {c.mortar_drag.viscosity_Pa_s, c.mortar_drag.cell_m, c.mortar_drag.full_solid_fraction,
+                   c.mortar_drag.samples_per_fibre};
   if (c.paste_yield_stress_Pa && c.plastic_viscosity_Pa_s && set.size() > 0) {
     // Physical rheology: the paste bridge carries tau0 (Fig. 5 levels), and the element-element
     // and element-formwork shear elements yield and flow as an assembly with the paste's tau0

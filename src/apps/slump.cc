@@ -82,6 +82,14 @@ std::vector<Vec3> place_in_region(const FillRegion& region, const std::vector<do
 
 double kinetic_energy_of(const core::World& w) { return w.kinetic_energy_J(); }
 
+// Growth of SF = (d_x + d_y)/2 since the last sample at or before time t0 (the history's
+// latest sample is now).
+double spread_growth_m(const SlumpResult& r, double t0_s) {
+  size_t i = r.t_s.size() - 1;
+  while (i > 0 && r.t_s[i] > t0_s) --i;
+  return 0.5 * ((r.d_x_hist_m.back() + r.d_y_hist_m.back()) - (r.d_x_hist_m[i] + r.d_y_hist_m[i]));
+}
+
 }  // namespace
 
 analysis::SpreadOptions spread_options_for(const std::vector<double>& outer_radius_m) {
@@ -239,7 +247,8 @@ SlumpResult run_slump(const io::Scenario& s, const SlumpOptions& opt) {
     const double ke = res.kinetic_energy_J.back();
     if (cone_removed && ke < s.time.settle_kinetic_energy_J) {
       if (quiet_since < 0) quiet_since = w.time_s();
-      if (w.time_s() - quiet_since >= s.time.settle_hold_s) {
+      if (w.time_s() - quiet_since >= s.time.settle_hold_s &&
+          spread_growth_m(res, w.time_s() - s.time.settle_hold_s) < sf.stop_spread_rate_m_per_s * s.time.settle_hold_s) {
         res.stopped = true;
         break;
       }

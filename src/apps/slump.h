@@ -15,8 +15,10 @@
 //  3. lift: the cone rises vertically by its height in lift_time_s (its velocity enters the
 //     contacts, so it drags the concrete it touches), then is removed; t = 0 of T500 is the
 //     start of the lift;
-//  4. spread until the kinetic energy stays below time.settle_kinetic_energy_J for
-//     time.settle_hold_s (or time.max_time_s of simulated time in all, then "not stopped").
+//  4. spread until the flow has stopped: the kinetic energy stayed below
+//     time.settle_kinetic_energy_J for time.settle_hold_s and SF grew by less than
+//     slump_flow.stop_spread_rate_mm_per_s over that hold (or time.max_time_s of simulated
+//     time in all, then "not stopped").
 #pragma once
 
 #include <functional>
@@ -43,7 +45,7 @@ struct SlumpResult {
   double mean_element_diameter_m = 0;         // outer diameter, mean over the elements
   double fill_height_m = 0;                   // top of the highest element after strike-off
   size_t elements_filled = 0, elements_struck_off = 0;
-  bool stopped = false;                       // kinetic energy criterion met (else time limit)
+  bool stopped = false;                       // stop criteria met (else time limit)
   double lift_start_s = 0, end_time_s = 0;    // simulated times
   double time_step_s = 0;
   double wall_time_s = 0;

@@ -4,6 +4,7 @@ add_library(sfrscc_core
   contact_laws.cc
   fibre_geometry.cc
   mix.cc
+  mortar.cc
   placement.cc
   world.cc
   walls.cc

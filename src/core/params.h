@@ -52,6 +52,16 @@ struct BinghamHookeParams {
   double bond_s_N = 3.0e-3;
 };
 
+// The mortar between the elements as a drag field on the fibres (core/mortar.h; not in the
+// paper's Table 3: the elements' shells hold 45 % of the volume against 85 % mortar).
+// viscosity_Pa_s = 0: off (the paper's model).
+struct MortarDragParams {
+  double viscosity_Pa_s = 0.0;
+  double cell_m = 0.0;               // field grid spacing; <= 0: the elements' mean outer diameter
+  double full_solid_fraction = 0.5;  // element volume fraction from which the drag is full
+  int samples_per_fibre = 9;         // points along the fibre (ends included)
+};
+
 // The full SFRSCC parameter set: one entry per pair class of Table 3.
 struct SfrsccContactParams {
   SixZoneParams ball_ball{};
@@ -67,6 +77,7 @@ struct SfrsccContactParams {
   // Coulomb friction (paper §4.3): inner phases (cores, steel) touching / only outer (paste).
   double mu_inner = 0.7;
   double mu_outer = 0.5;
+  MortarDragParams mortar_drag{};
 };
 
 // Plain linear spring-dashpot + Coulomb law of the benchmark cases B1/B2 (every pair and wall):

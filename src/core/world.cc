@@ -384,9 +384,70 @@ void World::step(int n) {
     move_walls(time_s_ + dt_s_);  // the walls at the time of the drifted positions
     compute_forces();
     kick(0.5 * dt_s_);
+    apply_mortar_drag(dt_s_);  // Lie splitting: contacts and gravity, then the mortar's drag
     time_s_ += dt_s_;
     ++step_count_;
     check_finite();
+  }
+}
+
+void World::apply_mortar_drag(double h) {
+  if (config_.model != ContactModel::kSfrscc) return;
+  const MortarDragParams& md = config_.sfrscc.mortar_drag;
+  if (!(md.viscosity_Pa_s > 0) || fibres_.size() == 0 || elements_.size() == 0) return;
+  const auto& E = elements_;
+  element_volume_m3_.resize(E.size());
+  double d_sum = 0;
+  for (size_t e = 0; e < E.size(); ++e) {
+    const double r = E.outer_radius_m[e];
+    element_volume_m3_[e] = 4.0 / 3.0 * kPi * r * r * r;
+    d_sum += 2.0 * r;
+  }
+  const double cell = md.cell_m > 0 ? md.cell_m : d_sum / double(E.size());
+  mortar_field_.build(E.position_m, E.velocity_m_per_s, E.mass_kg, element_volume_m3_, cell);
+
+  // Sample points: members at equal spacing along the wire, ends included; each stands for
+  // 1/S of the developed length.
+  const FibreGeometry& g = fibre_geometry_;
+  const int M = g.members();
+  const int S = std::max(2, std::min(md.samples_per_fibre, M));
+  const double aspect = g.developed_length_m / (2.0 * g.sphere_radius_m);
+  const double c_full = slender_body_drag_per_length(md.viscosity_Pa_s, aspect) * g.developed_length_m / double(S);
+  const Vec3 I = g.principal_inertia_kg_m2;
+  const bool spin = config_.resolve_fibre_spin;
+  auto& F = fibres_;
+  const long nf = long(F.size());
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) {
+    thread_local std::vector<Vec3> r, u;
+    thread_local std::vector<double> c;
+    r.resize(size_t(S));
+    u.resize(size_t(S));
+    c.resize(size_t(S));
+    const Mat3 R = F.orientation[f].toRotationMatrix();
+    bool any = false;
+    for (int j = 0; j < S; ++j) {
+      const int k = int(std::lround(double(j) * double(M - 1) / double(S - 1)));
+      r[size_t(j)] = R * g.member_m[size_t(k)];
+      const MortarField::Sample s = mortar_field_.sample(F.position_m[f] + r[size_t(j)]);
+      u[size_t(j)] = s.velocity_m_per_s;
+      // Full drag inside the concrete; fading to none where the field holds no elements.
+      c[size_t(j)] = c_full * std::min(1.0, s.solid_fraction / md.full_solid_fraction);
+      any = any || c[size_t(j)] > 0;
+    }
+    if (!any) continue;
+    Vec3 body_L = R.transpose() * F.angular_momentum_N_m_s[f];
+    if (!spin) body_L.x() = 0;
+    const Mat3 J = R * I.asDiagonal() * R.transpose();
+    const RigidVelocity now{F.velocity_m_per_s[f], R * body_L.cwiseQuotient(I)};
+    const RigidVelocity next = implicit_drag_step(now, g.mass_kg, J, r, c, u, h);
+    F.velocity_m_per_s[f] = next.v;
+    Vec3 L = J * next.w;
+    if (!spin) {
+      const Vec3 p = R.col(0);
+      L -= p * p.dot(L);  // frozen spin: no angular momentum about the shaft (as in kick)
+    }
+    F.angular_momentum_N_m_s[f] = L;
   }
 }
 

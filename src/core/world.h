@@ -12,6 +12,7 @@
 
 #include "core/contact_laws.h"
 #include "core/fibre_geometry.h"
+#include "core/mortar.h"
 #include "core/params.h"
 #include "core/types.h"
 #include "core/walls.h"
@@ -159,6 +160,8 @@ class World {
   void evaluate_pairs();
   void gather_forces();
   void kick(double h);
+  // The mortar's drag on the fibres over h (core/mortar.h), after the Verlet step.
+  void apply_mortar_drag(double h);
   void drift(double h);
   double element_interaction_radius(uint32_t e) const;
   void check_finite() const;
@@ -186,6 +189,8 @@ class World {
   bool forces_valid_ = false;
   bool rebuild_needed_ = true;
   double bridge_span_max_m_ = 0;
+  MortarField mortar_field_;
+  std::vector<double> element_volume_m3_;  // outer spheres, for the mortar field
   StepStats stats_;
 };
 

@@ -98,6 +98,7 @@ const Unit kDimensionless{"", identity, identity};
 const Unit kMillimetre{"mm", per_thousand, times_thousand};
 const Unit kLitre{"L", per_thousand, times_thousand};
 const Unit kLitrePerSecond{"L/s", per_thousand, times_thousand};
+const Unit kMillimetrePerSecond{"mm/s", per_thousand, times_thousand};
 const Unit kDegree{"deg", degrees_to_radians, radians_to_degrees};
 const Unit kSecond{"s", identity, identity};
 const Unit kKgPerM3{"kg/m3", identity, identity};
@@ -695,6 +696,14 @@ void parse_contact(const MapReader& r, ContactSection& contact) {
   }
   read_number(r, "mu_inner", kFriction, kDimensionless, contact.mu_inner);
   read_number(r, "mu_outer", kFriction, kDimensionless, contact.mu_outer);
+  if (const auto md = read_section(r, "mortar_drag", Need::kOptional,
+                                   {"viscosity_Pa_s", "cell_mm", "full_solid_fraction", "samples_per_fibre"})) {
+    read_number(*md, "viscosity_Pa_s", closed(0.0, 1.0e6), kPascalSecond, contact.mortar_drag.viscosity_Pa_s);
+    read_number(*md, "cell_mm", closed(0.0, 1000.0), kMillimetre, contact.mortar_drag.cell_m);
+    read_number(*md, "full_solid_fraction", above(0.0, 2.0), kDimensionless,
+                contact.mortar_drag.full_solid_fraction);
+    read_integer(*md, "samples_per_fibre", 2, 100000, contact.mortar_drag.samples_per_fibre);
+  }
   if (const auto law = read_section(r, "linear_hooke", Need::kOptional,
                                     {"k_n_N_per_m", "k_t_N_per_m", "mu", "c_n_N_s_per_m"})) {
     read_number(*law, "k_n_N_per_m", kStiffness, kNPerM, contact.linear_hooke.k_n_N_per_m);
@@ -779,6 +788,7 @@ void parse_slump_flow(const MapReader& r, SlumpFlowSection& slump) {
   read_number(r, "lift_time_s", above(0.0, 60.0), kSecond, slump.lift_time_s);
   read_number(r, "fill_settle_s", closed(0.0, 100.0), kSecond, slump.fill_settle_s);
   read_number(r, "measure_diameter_mm", above(0.0, 100000.0), kMillimetre, slump.measure_diameter_m);
+  read_number(r, "stop_spread_rate_mm_per_s", closed(0.0, 10000.0), kMillimetrePerSecond, slump.stop_spread_rate_m_per_s);
 }
 
 Scenario parse_root(const std::string& file, const YAML::Node& root) {
@@ -812,7 +822,7 @@ Scenario parse_root(const std::string& file, const YAML::Node& root) {
           {"model", "paste_yield_stress_Pa", "plastic_viscosity_Pa_s", "ball_ball", "ball_wall",
            "ball_clump", "clump_clump", "clump_wall", "tangential_ball_ball", "tangential_ball_clump",
            "tangential_clump_clump", "tangential_ball_wall", "tangential_clump_wall", "mu_inner", "mu_outer",
-           "linear_hooke"})) {
+           "mortar_drag", "linear_hooke"})) {
     parse_contact(*section, s.contact);
   }
   parse_formwork(*read_section(r, "formwork", Need::kRequired, {"size_mm", "open_top"}), s.formwork);
@@ -830,7 +840,8 @@ Scenario parse_root(const std::string& file, const YAML::Node& root) {
   }
   if (const auto section = read_section(r, "slump_flow", Need::kOptional,
                                         {"cone_base_diameter_mm", "cone_top_diameter_mm", "cone_height_mm",
-                                         "lift_time_s", "fill_settle_s", "measure_diameter_mm"})) {
+                                         "lift_time_s", "fill_settle_s", "measure_diameter_mm",
+                                         "stop_spread_rate_mm_per_s"})) {
     SlumpFlowSection slump;
     parse_slump_flow(*section, slump);
     s.slump_flow = slump;
@@ -958,6 +969,9 @@ bool operator==(const ContactSection& a, const ContactSection& b) {
          a.tangential_ball_wall == b.tangential_ball_wall &&
          a.tangential_clump_wall == b.tangential_clump_wall &&
          a.mu_inner == b.mu_inner && a.mu_outer == b.mu_outer && a.linear_hooke == b.linear_hooke &&
+         a.mortar_drag.viscosity_Pa_s == b.mortar_drag.viscosity_Pa_s && a.mortar_drag.cell_m == b.mortar_drag.cell_m &&
+         a.mortar_drag.full_solid_fraction == b.mortar_drag.full_solid_fraction &&
+         a.mortar_drag.samples_per_fibre == b.mortar_drag.samples_per_fibre &&
          a.paste_yield_stress_Pa == b.paste_yield_stress_Pa &&
          a.plastic_viscosity_Pa_s == b.plastic_viscosity_Pa_s;
 }
@@ -1002,8 +1016,9 @@ bool operator==(const OutputSection& a, const OutputSection& b) {
 }
 bool operator==(const SlumpFlowSection& a, const SlumpFlowSection& b) {
   return std::tie(a.cone_base_diameter_m, a.cone_top_diameter_m, a.cone_height_m, a.lift_time_s, a.fill_settle_s,
-                  a.measure_diameter_m) == std::tie(b.cone_base_diameter_m, b.cone_top_diameter_m, b.cone_height_m,
-                                                    b.lift_time_s, b.fill_settle_s, b.measure_diameter_m);
+                  a.measure_diameter_m, a.stop_spread_rate_m_per_s) ==
+         std::tie(b.cone_base_diameter_m, b.cone_top_diameter_m, b.cone_height_m, b.lift_time_s, b.fill_settle_s,
+                  b.measure_diameter_m, b.stop_spread_rate_m_per_s);
 }
 
 bool operator==(const Scenario& a, const Scenario& b) {
@@ -1109,6 +1124,12 @@ std::string to_yaml(const Scenario& s) {
   write_bingham_hooke(w, "tangential_clump_wall", c.tangential_clump_wall);
   w.number("mu_inner", c.mu_inner, kDimensionless);
   w.number("mu_outer", c.mu_outer, kDimensionless);
+  w.begin("mortar_drag");
+  w.number("viscosity_Pa_s", c.mortar_drag.viscosity_Pa_s, kPascalSecond);
+  w.number("cell_mm", c.mortar_drag.cell_m, kMillimetre);
+  w.number("full_solid_fraction", c.mortar_drag.full_solid_fraction, kDimensionless);
+  w.word("samples_per_fibre", std::to_string(c.mortar_drag.samples_per_fibre));
+  w.end();
   w.begin("linear_hooke");
   w.number("k_n_N_per_m", c.linear_hooke.k_n_N_per_m, kNPerM);
   w.number("k_t_N_per_m", c.linear_hooke.k_t_N_per_m, kNPerM);
@@ -1173,6 +1194,7 @@ std::string to_yaml(const Scenario& s) {
     w.number("lift_time_s", f.lift_time_s, kSecond);
     w.number("fill_settle_s", f.fill_settle_s, kSecond);
     w.number("measure_diameter_mm", f.measure_diameter_m, kMillimetre);
+    w.number("stop_spread_rate_mm_per_s", f.stop_spread_rate_m_per_s, kMillimetrePerSecond);
     w.end();
   }
   return w.finish();

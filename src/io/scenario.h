@@ -161,6 +161,15 @@ struct BinghamHookeSection {
   double bond_s_N = 3.0e-3;
 };
 
+// The mortar between the elements as a drag field on the fibres (core::MortarDragParams,
+// core/mortar.h). viscosity_Pa_s = 0: off, the paper's model.
+struct MortarDragSection {
+  double viscosity_Pa_s = 0.0;
+  double cell_m = 0.0;  // 0: the elements' mean outer diameter
+  double full_solid_fraction = 0.5;
+  int samples_per_fibre = 9;
+};
+
 // Plain linear spring-dashpot + Coulomb law of the benchmark cases (core::LinearHookeParams).
 struct LinearHookeSection {
   double k_n_N_per_m = 1.0e4;
@@ -186,6 +195,7 @@ struct ContactSection {
   BinghamHookeSection tangential_clump_wall{2.0e3, 0.01, 1.0e-5};
   double mu_inner = 0.7;
   double mu_outer = 0.5;
+  MortarDragSection mortar_drag{};
   LinearHookeSection linear_hooke{};
   // Physical inputs of the paste (model.md §2, Love–Weber estimates); both given or neither.
   // When given, the apps layer derives the bonds and dashpots from them.
@@ -252,6 +262,11 @@ struct SlumpFlowSection {
   double lift_time_s = 2.0;        // EN 12350-8: 1–3 s
   double fill_settle_s = 1.5;      // at most this long for the filled cone to settle before the lift
   double measure_diameter_m = 500.0 / 1000.0;  // T500: time for the spread to reach this diameter
+  // EN 12350-8 reads SF once the flow has stopped: the spread is over when, besides the kinetic
+  // energy criterion (time.settle_*), SF grew by less than this rate over the last
+  // time.settle_hold_s. A spread creeps long after its kinetic energy is small (the reference
+  // grew 21 mm in the 2 s before the energy criterion alone ended it at 9 s). 0: energy only.
+  double stop_spread_rate_m_per_s = 1.0 / 1000.0;
 };
 
 struct Scenario {

@@ -48,6 +48,12 @@ TEST(SlumpFlowRun, TinyConeCollapsesSpreadsAndStops) {
   // It stopped by the kinetic energy criterion, well before the time limit.
   EXPECT_TRUE(r.stopped) << "still moving at t = " << r.end_time_s << " s";
   EXPECT_LT(r.kinetic_energy_J.back(), 2.0e-5);
+  // ... and the flow had stopped (EN 12350-8): SF grew by less than 1 mm/s (the default
+  // stop_spread_rate_mm_per_s) over the last settle_hold_s = 0.1 s.
+  size_t i0 = r.t_s.size() - 1;
+  while (i0 > 0 && r.t_s[i0] > r.end_time_s - 0.1) --i0;
+  const double growth_m = 0.5 * (r.d_x_hist_m.back() + r.d_y_hist_m.back() - r.d_x_hist_m[i0] - r.d_y_hist_m[i0]);
+  EXPECT_LT(growth_m, 1.0e-3 * 0.1);
   // It flowed: the spread is much wider than the cone's base, and round.
   EXPECT_GT(r.sf_m, 1.3 * 0.100);
   EXPECT_LT(std::abs(r.d_x_m - r.d_y_m), 0.25 * r.sf_m);

@@ -121,6 +121,10 @@ TEST(Scenario, ContactDefaultsMirrorCoreParams) {
   }
   EXPECT_EQ(io.mu_inner, core_params.mu_inner);
   EXPECT_EQ(io.mu_outer, core_params.mu_outer);
+  EXPECT_EQ(io.mortar_drag.viscosity_Pa_s, core_params.mortar_drag.viscosity_Pa_s);  // off: the paper's model
+  EXPECT_EQ(io.mortar_drag.cell_m, core_params.mortar_drag.cell_m);
+  EXPECT_EQ(io.mortar_drag.full_solid_fraction, core_params.mortar_drag.full_solid_fraction);
+  EXPECT_EQ(io.mortar_drag.samples_per_fibre, core_params.mortar_drag.samples_per_fibre);
   EXPECT_EQ(io.linear_hooke.k_n_N_per_m, core_linear.k_n_N_per_m);
   EXPECT_EQ(io.linear_hooke.k_t_N_per_m, core_linear.k_t_N_per_m);
   EXPECT_EQ(io.linear_hooke.mu, core_linear.mu);
@@ -195,6 +199,8 @@ TEST(Scenario, ShippedScenariosLoad) {
 }
 
 TEST(Scenario, SlumpFlowBadValuesNameKeyAndRange) {
+  expect_error(kBase + "slump_flow:\n  stop_spread_rate_mm_per_s: -1\n",
+               {"key 'slump_flow.stop_spread_rate_mm_per_s' = -1", "[0, 10000] mm/s"});
   expect_error(kBase + "slump_flow:\n  lift_time_s: 0\n",
                {"test.yaml:", "key 'slump_flow.lift_time_s' = 0", "(0, 60] s"});
   expect_error(kBase + "slump_flow:\n  cone_height_mm: -300\n", {"key 'slump_flow.cone_height_mm' = -300", "mm"});
@@ -384,6 +390,12 @@ TEST(ScenarioErrors, OutOfRange) {
                {"test.yaml:13: key 'time.max_time_s' = 0: allowed number in (0,"});
   expect_error(kBase + "contact:\n  mu_inner: 1e400\n", {"key 'contact.mu_inner' = 1e400"});
   expect_error(kBase + "contact:\n  mu_inner: .nan\n", {"key 'contact.mu_inner' = .nan"});
+  expect_error(kBase + "contact:\n  mortar_drag: {viscosity_Pa_s: -5}\n",
+               {"key 'contact.mortar_drag.viscosity_Pa_s' = -5", "[0, 1000000] Pa s"});
+  expect_error(kBase + "contact:\n  mortar_drag: {full_solid_fraction: 0}\n",
+               {"key 'contact.mortar_drag.full_solid_fraction' = 0", "(0, 2]"});
+  expect_error(kBase + "contact:\n  mortar_drag: {samples_per_fibre: 1}\n",
+               {"key 'contact.mortar_drag.samples_per_fibre' = 1", "integer in [2, 100000]"});
 }
 
 TEST(ScenarioErrors, ListElementOutOfRangeNamesItsIndex) {
