@@ -10,7 +10,6 @@
 #include <iostream>
 #include <limits>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -189,16 +188,21 @@ std::vector<CastEntry> find_casts(const std::string& root) {
   std::error_code ec;
   if (!fs::is_directory(root, ec)) throw std::runtime_error("casts root '" + root + "' is not a folder");
   std::vector<CastEntry> casts;
-  static const std::regex seed_re("seed([0-9]{1,9})");
+  // Folder names seed<N>, N of 1-9 digits (hand-parsed: GCC 12's <regex> warns in -O2 sanitizer builds).
+  auto seed_of = [](const std::string& name) -> long {
+    if (name.size() < 5 || name.size() > 13 || name.compare(0, 4, "seed") != 0) return -1;
+    for (size_t i = 4; i < name.size(); ++i)
+      if (!std::isdigit(static_cast<unsigned char>(name[i]))) return -1;
+    return std::stol(name.substr(4));
+  };
   for (const auto& mix_dir : fs::directory_iterator(root)) {
     if (!mix_dir.is_directory()) continue;
     for (const auto& seed_dir : fs::directory_iterator(mix_dir.path())) {
-      std::smatch m;
-      const std::string name = seed_dir.path().filename().string();
-      if (!seed_dir.is_directory() || !std::regex_match(name, m, seed_re)) continue;
+      const long seed = seed_of(seed_dir.path().filename().string());
+      if (!seed_dir.is_directory() || seed < 0) continue;
       const fs::path h5 = seed_dir.path() / "cast.h5";
       if (!fs::is_regular_file(h5)) continue;
-      casts.push_back({mix_dir.path().filename().string(), std::stol(m[1].str()), h5.string()});
+      casts.push_back({mix_dir.path().filename().string(), seed, h5.string()});
     }
   }
   std::sort(casts.begin(), casts.end(), [](const CastEntry& a, const CastEntry& b) {
@@ -297,23 +301,59 @@ std::vector<CtestResult> parse_ctest_log(const std::string& text) {
   // "  5/94 Test   #5: Sweep/Kelvin.Within1e3/BallWall_e10  # GetParam() = ... ...   Passed    0.12 sec"
   // (a parameterised test: gtest's parameter text between the name and the padding). The status
   // is what follows the last padding dot or failure asterisk.
-  static const std::regex line_re(R"(^\s*\d+/\d+\s+Test\s+#\d+:\s+(\S+)(.*)\s([0-9.]+)\s+sec\s*$)");
+  // Matched by hand: ^\s*\d+/\d+\s+Test\s+#\d+:\s+(name)(middle)\s(time)\s+sec\s*$.
   std::vector<CtestResult> out;
   std::istringstream in(text);
   std::string line;
+  auto is_space = [](char c) { return c == ' ' || c == '\t'; };
+  auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::smatch m;
-    if (!std::regex_match(line, m, line_re)) continue;
+    size_t i = 0, n = line.size();
+    auto spaces = [&](bool need) {
+      const size_t from = i;
+      while (i < n && is_space(line[i])) ++i;
+      return !need || i > from;
+    };
+    auto digits = [&] {
+      const size_t from = i;
+      while (i < n && is_digit(line[i])) ++i;
+      return i > from;
+    };
+    auto literal = [&](const char* w) {
+      const size_t len = std::char_traits<char>::length(w);
+      if (line.compare(i, len, w) != 0) return false;
+      i += len;
+      return true;
+    };
+    spaces(false);
+    if (!(digits() && literal("/") && digits() && spaces(true) && literal("Test") && spaces(true) && literal("#") &&
+          digits() && literal(":") && spaces(true)))
+      continue;
+    const size_t name_begin = i;
+    while (i < n && !is_space(line[i])) ++i;
+    if (i == name_begin) continue;
+    // From the end: "sec", spaces, the time, one whitespace.
+    size_t e = n;
+    while (e > i && is_space(line[e - 1])) --e;
+    if (e < i + 3 || line.compare(e - 3, 3, "sec") != 0) continue;
+    e -= 3;
+    const size_t sec_at = e;
+    while (e > i && is_space(line[e - 1])) --e;
+    if (e == sec_at) continue;  // \s+ before "sec"
+    const size_t time_end = e;
+    while (e > i && (is_digit(line[e - 1]) || line[e - 1] == '.')) --e;
+    if (e == time_end || e == i || !is_space(line[e - 1])) continue;
+    const std::string time_text = line.substr(e, time_end - e);
+    const std::string middle = line.substr(i, e - 1 - i);
     CtestResult t;
-    t.name = m[1].str();
-    const std::string middle = m[2].str();
+    t.name = line.substr(name_begin, i - name_begin);
     const size_t mark = middle.find_last_of(".*");
     std::string status = mark == std::string::npos ? middle : middle.substr(mark + 1);
-    const size_t b = status.find_first_not_of(" \t"), e = status.find_last_not_of(" \t");
-    t.status = b == std::string::npos ? std::string() : status.substr(b, e - b + 1);
+    const size_t b = status.find_first_not_of(" \t"), last = status.find_last_not_of(" \t");
+    t.status = b == std::string::npos ? std::string() : status.substr(b, last - b + 1);
     t.passed = t.status == "Passed";
-    t.time_s = std::stod(m[3].str());
+    t.time_s = std::stod(time_text);
     out.push_back(t);
   }
   return out;
