@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sfrscc::core {
 
@@ -17,12 +18,16 @@ void MortarField::build(const std::vector<Vec3>& x, const std::vector<Vec3>& v, 
   momentum_.clear();
   mass_.clear();
   volume_.clear();
-  if (x.empty() || !(cell_m > 0)) return;
-  Vec3 lo = x[0], hi = x[0];
-  for (const Vec3& p : x) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  if (!(cell_m > 0)) return;
+  // Non-finite bodies are left out here (World::check_finite reports them after the step with
+  // the body's name; an index computed from NaN would be undefined behaviour).
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (size_t e = 0; e < x.size(); ++e) {
+    if (!x[e].allFinite() || !v[e].allFinite()) continue;
+    lo = lo.cwiseMin(x[e]);
+    hi = hi.cwiseMax(x[e]);
   }
+  if (!(lo.x() <= hi.x())) return;  // no finite element
   cell_m_ = std::max(cell_m, (hi - lo).maxCoeff() / double(kMaxNodesPerAxis - 3));
   origin_m_ = lo - Vec3::Constant(cell_m_);
   for (int a = 0; a < 3; ++a) n_[a] = int(std::ceil((hi[a] - lo[a]) / cell_m_)) + 3;
@@ -31,6 +36,7 @@ void MortarField::build(const std::vector<Vec3>& x, const std::vector<Vec3>& v, 
   mass_.assign(nodes, 0.0);
   volume_.assign(nodes, 0.0);
   for (size_t e = 0; e < x.size(); ++e) {
+    if (!x[e].allFinite() || !v[e].allFinite()) continue;
     const Vec3 g = (x[e] - origin_m_) / cell_m_;
     const int i = int(std::floor(g.x())), j = int(std::floor(g.y())), k = int(std::floor(g.z()));
     const Vec3 f(g.x() - i, g.y() - j, g.z() - k);
@@ -47,10 +53,12 @@ void MortarField::build(const std::vector<Vec3>& x, const std::vector<Vec3>& v, 
 
 MortarField::Sample MortarField::sample(const Vec3& x_m) const {
   Sample s;
-  if (mass_.empty()) return s;
+  if (mass_.empty() || !x_m.allFinite()) return s;
   const Vec3 g = (x_m - origin_m_) / cell_m_;
+  // Outside the grid (tested in floating point before any conversion to int): no mortar.
+  for (int a = 0; a < 3; ++a)
+    if (!(g[a] >= 0.0 && g[a] < double(n_[a] - 1))) return s;
   const int i = int(std::floor(g.x())), j = int(std::floor(g.y())), k = int(std::floor(g.z()));
-  if (i < 0 || j < 0 || k < 0 || i + 1 >= n_[0] || j + 1 >= n_[1] || k + 1 >= n_[2]) return s;
   const Vec3 f(g.x() - i, g.y() - j, g.z() - k);
   Vec3 P = Vec3::Zero();
   double M = 0, V = 0;

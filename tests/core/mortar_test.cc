@@ -141,5 +141,14 @@ TEST(MortarDrag, RodInSimpleShearRotatesAsJeffery) {
   }
 }
 
+TEST(MortarDrag, NonFiniteElementStopsWithTheDiagnosticNotACrash) {
+  auto w = world_with_lattice(Lattice{}, 10.0, Vec3::Zero(), [](const Vec3&) { return Vec3::Zero(); });
+  w->add_fibre(Vec3(0.0, 0.01, 0.01), Quat::Identity());
+  w->set_time_step(2e-5);
+  w->step(2);
+  w->elements().velocity_m_per_s[7] = Vec3(std::nan(""), 0, 0);
+  EXPECT_THROW(w->step(1), NumericalError);
+}
+
 }  // namespace
 }  // namespace sfrscc::core
