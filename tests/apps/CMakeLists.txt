@@ -33,6 +33,7 @@ sfrscc_add_gtest(report_test
 # launch_free_scripts/validate.sh on this tree as it is (tiny casts, seconds).
 sfrscc_add_gtest(validate_script_test
   SOURCES validate_script_test.cc
+  LIBS sfrscc_io
   LABELS apps scripts)
 target_include_directories(validate_script_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(validate_script_test PRIVATE

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "io/scenario.h"
 #include "tiny_scenario.h"
 
 namespace {
@@ -72,6 +73,40 @@ TEST(ValidateScript, RunsResumesAndReports) {
 
   EXPECT_EQ(validate("--seeds zero", dir / "bad.log"), 2);
   EXPECT_NE(read_text(dir / "bad.log").find("--seeds needs a positive integer"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// launch_free_scripts/calibrate.sh --dry-run: every candidate of the README's sweep (13 C1
+// casts, 4 slump flows) gets a scenario, and each loads: the sweep can be rerun as documented.
+TEST(CalibrateScript, DryRunWritesEveryCandidateAndEachLoads) {
+  const fs::path dir = sfrscc::apps::test_scenes::fresh_dir("validate_script_test", "calibrate");
+  fs::create_directories(dir);
+  const std::string cmd = "SFRSCC_NO_BUILD=1 SFRSCC_BUILD_DIR='" + std::string(SFRSCC_BUILD_TREE) +
+                          "' timeout 120 bash '" + std::string(SFRSCC_SOURCE_DIR) +
+                          "/launch_free_scripts/calibrate.sh' --dry-run --out '" + dir.string() + "' > '" +
+                          (dir / "log").string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_text(dir / "log");
+  int casts = 0, slumps = 0;
+  for (const auto& d : fs::directory_iterator(dir)) {
+    if (!d.is_directory()) continue;
+    const fs::path yaml = d.path() / "scenario.yaml";
+    ASSERT_TRUE(fs::exists(yaml)) << d.path();
+    const sfrscc::io::Scenario s = sfrscc::io::load_scenario(yaml.string());  // throws on a bad key
+    const bool slump = d.path().filename().string().rfind("slump_", 0) == 0;
+    (slump ? slumps : casts)++;
+    EXPECT_EQ(s.slump_flow.has_value(), slump) << yaml;
+    const std::string name = d.path().filename().string();
+    if (name == "calibrated_mortar") {
+      EXPECT_EQ(s.contact.mortar_drag.viscosity_Pa_s, 120.0);
+    } else if (name == "calibrated_low") {
+      EXPECT_EQ(s.inlet.height_m, 0.170);
+    } else if (name == "calibrated") {
+      EXPECT_EQ(s.contact.mortar_drag.viscosity_Pa_s, 0.0);
+    }
+  }
+  EXPECT_EQ(casts, 13);
+  EXPECT_EQ(slumps, 4);
   fs::remove_all(dir);
 }
 
