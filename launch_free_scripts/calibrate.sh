@@ -64,7 +64,7 @@ glued='  ball_clump: {bond_n_N: 1.0e-3, c_n_N_s_per_m: 0.02, k_num_N_per_m: 2000
 viscous='  paste_yield_stress_Pa: 35
   plastic_viscosity_Pa_s: 300'
 
-# The eleven C1 candidates of session 3 (and two of session 4), in the order they were tried (README "Calibration"):
+# The eleven C1 candidates of session 3 (and three of session 4), in the order they were tried (README "Calibration"):
 # the pour and the dissipation move the orientation; the fibre bond and the paste's tau0/mu_p
 # hardly do. "calibrated" is the shipped set (scenarios/c1.yaml as it is).
 calibrated_contact="$(/usr/bin/python3 -c '
@@ -72,22 +72,25 @@ import re, sys
 s = open(sys.argv[1]).read()
 m = re.search(r"^contact:[^\n]*\n((?:[ #][^\n]*\n|\n)*?)(?=^\S)", s, re.M)
 print(m.group(1).rstrip() if m else "")' "$scen_dir/c1.yaml")"
-# Session 4's two probes of the shipped set: the mortar field on the fibres (contact.mortar_drag,
-# README "The physics") and the inlet 20 mm above the rim instead of 150 mm.
+# Session 4: session 3's shipped set (calibrated_s3: inlet Ø 120 mm, 6 L/s), two probes of it (the
+# mortar field on the fibres, contact.mortar_drag, README "The physics"; the inlet 20 mm above
+# the rim instead of 150 mm), and the pour over the whole mould (Ø 148 mm, 12 L/s) that is
+# shipped since (calibrated).
 mortar="$calibrated_contact
   mortar_drag: {viscosity_Pa_s: 120}"
-names=(base low_inlet glued viscous damped fast damped_fast damped_fast_lw damped_fast_bond damped_dump calibrated
-       calibrated_mortar calibrated_low)
+names=(base low_inlet glued viscous damped fast damped_fast damped_fast_lw damped_fast_bond damped_dump calibrated_s3
+       calibrated_mortar calibrated_low calibrated)
 declare -A inlet_radius=([base]=25 [low_inlet]=25 [glued]=25 [viscous]=25 [damped]=25 [fast]=50 [damped_fast]=50
-                         [damped_fast_lw]=50 [damped_fast_bond]=50 [damped_dump]=60 [calibrated]=60
-                         [calibrated_mortar]=60 [calibrated_low]=60)
+                         [damped_fast_lw]=50 [damped_fast_bond]=50 [damped_dump]=60 [calibrated_s3]=60
+                         [calibrated_mortar]=60 [calibrated_low]=60 [calibrated]=74)
 declare -A inlet_rate=([base]=1.0 [low_inlet]=1.0 [glued]=1.0 [viscous]=1.0 [damped]=1.0 [fast]=3.0 [damped_fast]=3.0
-                       [damped_fast_lw]=3.0 [damped_fast_bond]=3.0 [damped_dump]=6.0 [calibrated]=6.0
-                       [calibrated_mortar]=6.0 [calibrated_low]=6.0)
+                       [damped_fast_lw]=3.0 [damped_fast_bond]=3.0 [damped_dump]=6.0 [calibrated_s3]=6.0
+                       [calibrated_mortar]=6.0 [calibrated_low]=6.0 [calibrated]=12.0)
 declare -A inlet_height=([low_inlet]=165 [calibrated_low]=170)   # mm; 300 otherwise
 declare -A contact=([base]="" [low_inlet]="" [glued]="$glued" [viscous]="$viscous" [damped]="$damped" [fast]=""
                     [damped_fast]="$damped" [damped_fast_lw]="$lw" [damped_fast_bond]="$bonded" [damped_dump]="$damped"
-                    [calibrated]="$calibrated_contact" [calibrated_mortar]="$mortar" [calibrated_low]="$calibrated_contact")
+                    [calibrated_s3]="$calibrated_contact" [calibrated_mortar]="$mortar" [calibrated_low]="$calibrated_contact"
+                    [calibrated]="$calibrated_contact")
 # The slump flow of element-law candidates (no fibres: the fibre keys do not matter there).
 slump_names=(damped lw35_100 lw20_100 calibrated)
 declare -A slump_contact=([damped]="$damped" [lw35_100]="$lw"

@@ -49,8 +49,8 @@ formwork:
 inlet:                              # central inlet above the mould (the paper's radial flow)
   centre_mm: [75, 75]
   height_mm: 300
-  radius_mm: 60                     # calibrated on C1 (not given in the paper): the cube poured in one go,
-  flow_rate_l_per_s: 6.0            # as from a bucket (delivers ~3.4 L/s where it has room: poured in ~1 s)
+  radius_mm: 74                     # calibrated on C1 (not given in the paper): the cube poured in one go over
+  flow_rate_l_per_s: 12.0           # the whole mould, as from a tipped bucket (delivers ~5.7 L/s where it has room: poured in 0.6 s)
   pour_volume_l: auto
   schedule: []
 

@@ -159,8 +159,8 @@ formwork:
 inlet:
   centre_mm: [75, 75]               # required. 2 numbers in [0, size_mm] mm: x, y over the mould
   height_mm: 300                    # required. number in (0, 100000] mm: inlet height above the floor
-  radius_mm: 60                     # required. number in (0, 10000] mm
-  flow_rate_l_per_s: 6.0            # required. number in (0, 1e6] L/s: rate from t = 0 on
+  radius_mm: 74                     # required. number in (0, 10000] mm
+  flow_rate_l_per_s: 12.0           # required. number in (0, 1e6] L/s: rate from t = 0 on
   pour_volume_l: auto               # auto (the formwork volume) | number in (0, 1e9] L: total poured
   # Optional changes of the rate, piecewise constant, strictly increasing t_s:
   # each {t_s: number in (0, 1e7] s, rate_l_per_s: number in [0, 1e6] L/s}. [] = constant rate.

@@ -76,7 +76,7 @@ TEST(ValidateScript, RunsResumesAndReports) {
   fs::remove_all(dir);
 }
 
-// launch_free_scripts/calibrate.sh --dry-run: every candidate of the README's sweep (13 C1
+// launch_free_scripts/calibrate.sh --dry-run: every candidate of the README's sweep (14 C1
 // casts, 4 slump flows) gets a scenario, and each loads: the sweep can be rerun as documented.
 TEST(CalibrateScript, DryRunWritesEveryCandidateAndEachLoads) {
   const fs::path dir = sfrscc::apps::test_scenes::fresh_dir("validate_script_test", "calibrate");
@@ -101,11 +101,16 @@ TEST(CalibrateScript, DryRunWritesEveryCandidateAndEachLoads) {
       EXPECT_EQ(s.contact.mortar_drag.viscosity_Pa_s, 120.0);
     } else if (name == "calibrated_low") {
       EXPECT_EQ(s.inlet.height_m, 0.170);
-    } else if (name == "calibrated") {
-      EXPECT_EQ(s.contact.mortar_drag.viscosity_Pa_s, 0.0);
+    } else if (name == "calibrated") {  // the shipped set: scenarios/c1.yaml's laws and pour
+      const sfrscc::io::Scenario c1 = sfrscc::io::load_scenario(std::string(SFRSCC_SOURCE_DIR) +
+                                                                "/launch_free_scripts/scenarios/c1.yaml");
+      EXPECT_EQ(s.contact, c1.contact);
+      EXPECT_EQ(s.inlet.radius_m, c1.inlet.radius_m);
+      EXPECT_EQ(s.inlet.flow_rate_m3_per_s, c1.inlet.flow_rate_m3_per_s);
+      EXPECT_EQ(s.inlet.height_m, c1.inlet.height_m);
     }
   }
-  EXPECT_EQ(casts, 13);
+  EXPECT_EQ(casts, 14);
   EXPECT_EQ(slumps, 4);
   fs::remove_all(dir);
 }
