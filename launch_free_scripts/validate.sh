@@ -25,12 +25,12 @@ set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # Wall-time estimate printed at the start: minutes of the whole 2-core machine per cast, per mix
-# (two casts at once on one thread each take twice these each). Measured in session 3 with the
-# calibrated set, --jobs 2 --threads 1: C1 16.1 min (74,791 steps), C2 24.6 min (80,069 steps),
-# C3 25.6 min (82,012 steps); i.e. 8 / 12 / 13 min of the machine.
-declare -A EST_CAST_MIN=([c1]=8 [c2]=12 [c3]=13)
+# (two casts at once on one thread each take twice these each). Measured in session 4 with the
+# calibrated set (the pour over the whole mould), --jobs 2 --threads 1: C1 7.1-8.7 min
+# (47,000-56,000 steps), C2 10.8-15.0 min, C3 17.9-20.4 min; i.e. 4 / 7 / 10 min of the machine.
+declare -A EST_CAST_MIN=([c1]=4 [c2]=7 [c3]=10)
 EST_CAST_MIN_OTHER=30   # a mix not in the table
-EST_SLUMP_MIN=14        # slump.sh, reference + 2 sweep runs (session 3: 4.2-4.8 min each on one core)
+EST_SLUMP_MIN=27        # slump.sh, reference + 2 sweep runs (session 4: 8-10 min each on one core, to a stopped flow)
 EST_TESTS_MIN=3         # the core + analysis suites
 
 out="$SFRSCC_SRC/tests/validation"
