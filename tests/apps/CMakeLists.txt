@@ -39,4 +39,4 @@ target_include_directories(validate_script_test PRIVATE ${PROJECT_SOURCE_DIR}/sr
 target_compile_definitions(validate_script_test PRIVATE
   SFRSCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SFRSCC_BUILD_TREE="${CMAKE_BINARY_DIR}")
-add_dependencies(validate_script_test sfrscc_cast sfrscc_report)
+add_dependencies(validate_script_test sfrscc_cast sfrscc_report sfrscc_slump)
