@@ -2,7 +2,8 @@
 # The validation of issue 7 (calibrate on C1, predict C2 and C3): installs what is missing,
 # builds, then
 #   a. runs the single-contact and analytic suite (ctest labels core and analysis) into OUT/ctest.log;
-#   b. runs the slump-flow check (slump.sh: reference and sweep) into RUNS/slump;
+#   b. runs the slump-flow check (slump.sh: reference and sweep) into RUNS/slump, each run a job
+#      of the pool of c;
 #   c. runs every cast RUNS/casts/<mix>/seed<N>/ (N = 1..SEEDS) of scenarios/<mix>.yaml with its
 #      seed replaced, up to JOBS at once; resumable: a finished cast is skipped, an interrupted
 #      one continued with sfrscc_cast --restart;
@@ -15,12 +16,13 @@
 #   --seeds N       seeds 1..N per mix (default 5)
 #   --mixes LIST    scenario names in --scenarios (default "c1 c2 c3")
 #   --threads N     threads per cast (default: the machine's cores / JOBS, at least 1)
-#   --jobs J        casts run at once (default 1)
+#   --jobs J        casts (and slump runs) at once (default 1)
 #   --skip-tests    no ctest run (an earlier OUT/ctest.log is still used if there is one)
 #   --skip-slump    no slump runs (earlier RUNS/slump results are still used if there are some)
 #   --scenarios DIR where <mix>.yaml are read (default launch_free_scripts/scenarios)
 # SFRSCC_NO_BUILD=1 runs the build tree as it is; SFRSCC_BUILD_DIR names it (lib.sh).
-# Ctrl-C: every running cast writes its restart state and stops; run again to continue.
+# Ctrl-C: every running cast writes its restart state and stops (a slump run starts over); run
+# again to continue.
 set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
@@ -30,7 +32,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 # (47,000-56,000 steps), C2 10.8-15.0 min, C3 17.9-20.4 min; i.e. 4 / 7 / 10 min of the machine.
 declare -A EST_CAST_MIN=([c1]=4 [c2]=7 [c3]=10)
 EST_CAST_MIN_OTHER=30   # a mix not in the table
-EST_SLUMP_MIN=27        # slump.sh, reference + 2 sweep runs (session 4: 8-10 min each on one core, to a stopped flow)
+EST_SLUMP_MIN=14        # 3 slump runs of 8-10 min on one core each (session 4, to a stopped flow), beside the casts
 EST_TESTS_MIN=3         # the core + analysis suites
 
 out="$SFRSCC_SRC/tests/validation"
@@ -42,7 +44,7 @@ jobs=1
 skip_slump=0
 skip_tests=0
 scenarios="$SFRSCC_SRC/launch_free_scripts/scenarios"
-usage() { sed -n 11,22p "$0" >&2; exit 2; }
+usage() { sed -n 12,23p "$0" >&2; exit 2; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) [[ $# -ge 2 ]] || usage; out="$2"; shift 2 ;;
@@ -54,7 +56,7 @@ while [[ $# -gt 0 ]]; do
     --scenarios) [[ $# -ge 2 ]] || usage; scenarios="$2"; shift 2 ;;
     --skip-slump) skip_slump=1; shift ;;
     --skip-tests) skip_tests=1; shift ;;
-    -h|--help) sed -n 2,23p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,25p "$0"; exit 0 ;;
     *) sfrscc_log "validate.sh: unknown argument '$1'"; usage ;;
   esac
 done
@@ -99,16 +101,17 @@ if [[ $skip_tests -eq 0 ]]; then
   [[ $rc -eq 0 ]] || sfrscc_log "a. some tests failed (exit $rc): see $out/ctest.log"
 fi
 
-# b. Slump flow; skipped when every run of slump.sh already has its slump.json.
+# b. Slump flow: each run of slump.sh (the reference, tau0 = 35 and 80 Pa) is a job of the pool
+# below, beside the casts (one core each; run one after the other they left a core idle for
+# half an hour). A run is skipped when it has its slump.json; an interrupted one starts over.
 slump_runs=(reference tau0_35 tau0_80)
+slump_todo=()
 if [[ $skip_slump -eq 0 ]]; then
-  have=1
-  for r in "${slump_runs[@]}"; do [[ -f "$runs/slump/$r/slump.json" ]] || have=0; done
-  if [[ $have -eq 1 ]]; then
+  for r in "${slump_runs[@]}"; do [[ -f "$runs/slump/$r/slump.json" ]] || slump_todo+=("$r"); done
+  if [[ ${#slump_todo[@]} -eq 0 ]]; then
     sfrscc_log "b. slump flow: done before ($runs/slump; delete it to rerun)"
   else
-    sfrscc_log "b. slump flow (slump.sh) -> $runs/slump"
-    "$SFRSCC_SRC/launch_free_scripts/slump.sh" --out "$runs/slump" --threads "$threads"
+    sfrscc_log "b. slump flow (slump.sh): ${slump_todo[*]} -> $runs/slump, in the pool with the casts"
   fi
 fi
 
@@ -118,9 +121,19 @@ declare -A label  # PID -> "mix seed N"
 declare -A logf   # PID -> its log
 declare -A start  # PID -> start time (s since the epoch)
 failed=()
+declare -A is_slump  # PID -> 1 for a slump.sh job
 stop_all() {
   local pid
-  for pid in "${running[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+  for pid in "${running[@]}"; do
+    if [[ -n "${is_slump[$pid]:-}" ]]; then
+      # A background job of this script ignores SIGINT (bash without job control), and so does
+      # sfrscc_slump under it: TERM both. The run has no restart state; it starts over.
+      pkill -TERM -P "$pid" 2>/dev/null || true
+      kill -TERM "$pid" 2>/dev/null || true
+    else
+      kill -INT "$pid" 2>/dev/null || true  # the cast writes its restart state and stops
+    fi
+  done
   for pid in "${running[@]}"; do wait "$pid" 2>/dev/null || true; done
   running=()
 }
@@ -141,12 +154,33 @@ reap_one() {
   running=("${keep[@]}")
   local took=$(( $(date +%s) - ${start[$pid]} ))
   if [[ $rc -eq 0 ]]; then
-    sfrscc_log "c. ${label[$pid]}: done in $(( took / 60 )) min $(( took % 60 )) s"
+    sfrscc_log "${label[$pid]}: done in $(( took / 60 )) min $(( took % 60 )) s"
   else
-    sfrscc_log "c. ${label[$pid]}: FAILED (exit $rc) after $took s; see ${logf[$pid]}"
+    sfrscc_log "${label[$pid]}: FAILED (exit $rc) after $took s; see ${logf[$pid]}"
     failed+=("${label[$pid]}")
   fi
 }
+# launch LABEL LOG CMD...: one job of the pool (waits for a free slot first).
+launch() {
+  local what="$1" log="$2"; shift 2
+  while [[ ${#running[@]} -ge $jobs ]]; do reap_one; done
+  "$@" >> "$log" 2>&1 &
+  pid=$!
+  running+=("$pid")
+  label[$pid]="$what"
+  logf[$pid]="$log"
+  start[$pid]=$(date +%s)
+}
+# The slump runs first: the report needs all three, and each is a single process on one core.
+mkdir -p "$runs/slump"
+for r in "${slump_todo[@]}"; do
+  if [[ "$r" == reference ]]; then sargs=(--only reference); else sargs=(--only sweep --tau0 "${r#tau0_}"); fi
+  rm -rf "${runs:?}/slump/$r"
+  launch "slump $r" "$runs/slump/$r.log" env SFRSCC_NO_BUILD=1 SFRSCC_BUILD_DIR="$SFRSCC_BUILD" \
+    "$SFRSCC_SRC/launch_free_scripts/slump.sh" --out "$runs/slump" --threads 1 "${sargs[@]}"
+  is_slump[$pid]=1
+  sfrscc_log "b. slump $r: started (PID $pid, 1 thread); log $runs/slump/$r.log"
+done
 # Seed by seed, every mix in turn: a validation cut short has as many seeds of each mix.
 for ((seed = 1; seed <= seeds; ++seed)); do
   for mix in "${mix_list[@]}"; do
@@ -178,13 +212,7 @@ for ((seed = 1; seed <= seeds; ++seed)); do
       sed -E "s/^seed:.*/seed: $seed/" "$scenarios/$mix.yaml" > "$dir/scenario.yaml"
       args=(--scenario "$dir/scenario.yaml" --out "$dir")
     fi
-    while [[ ${#running[@]} -ge $jobs ]]; do reap_one; done
-    OMP_NUM_THREADS="$threads" "$cast_exe" "${args[@]}" --threads "$threads" >> "$dir/cast.log" 2>&1 &
-    pid=$!
-    running+=("$pid")
-    label[$pid]="$mix seed $seed"
-    logf[$pid]="$dir/cast.log"
-    start[$pid]=$(date +%s)
+    launch "$mix seed $seed" "$dir/cast.log" env OMP_NUM_THREADS="$threads" "$cast_exe" "${args[@]}" --threads "$threads"
     sfrscc_log "c. $mix seed $seed: $([[ ${args[0]} == --restart ]] && echo continued || echo started) (PID $pid, $threads thread(s)); log $dir/cast.log"
   done
 done
@@ -202,6 +230,6 @@ sfrscc_log "d. sfrscc_report ${report_args[*]}"
 trap - EXIT
 echo "report: $out/report.md"
 if [[ ${#failed[@]} -gt 0 ]]; then
-  sfrscc_log "${#failed[@]} cast(s) failed: ${failed[*]} (listed in the report if their files are readable)"
+  sfrscc_log "${#failed[@]} job(s) failed: ${failed[*]} (listed in the report if their files are readable)"
   exit 1
 fi

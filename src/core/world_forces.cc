@@ -58,7 +58,11 @@ void World::rebuild() {
     // Fastest member: |V| + |omega| r_max.
     SF[f] = adapt(fibres_.velocity_m_per_s[f].norm() +
                   fibres_.angular_velocity_rad_per_s[f].norm() * fibre_geometry_.bounding_radius_m);
-    const double half_skin = 0.5 * SF[f];
+    // The box must hold every pair the narrow test below lists: two wires interact through
+    // their paste film from a centre distance 2 r_f + film, so each box carries half the film
+    // (without it, a pair with a gap between the half skins and half skins + film was missed
+    // until the next rebuild, and its film force with it).
+    const double pad_m = r_f + 0.5 * SF[f] + 0.5 * film_ff;
     int handle = fibre_proxy_first_[f];
     for (size_t c0 = 0; c0 < M; c0 += C, ++handle) {
       Vec3 lo = fibres_.member_position_m[f * M + c0], hi = lo;
@@ -66,7 +70,7 @@ void World::rebuild() {
         lo = lo.cwiseMin(fibres_.member_position_m[f * M + k]);
         hi = hi.cwiseMax(fibres_.member_position_m[f * M + k]);
       }
-      broad_phase_->set_aabb(handle, lo.array() - (r_f + half_skin), hi.array() + (r_f + half_skin));
+      broad_phase_->set_aabb(handle, lo.array() - pad_m, hi.array() + pad_m);
     }
     fibre_ref_m_[f] = fibres_.position_m[f];
     fibre_ref_q_[f] = fibres_.orientation[f];

@@ -121,5 +121,38 @@ TEST(PairList, TrajectoriesDoNotDependOnTheSkin) {
   EXPECT_LT(adaptive.max_pairs, thick.max_pairs);
 }
 
+// Two straight wires side by side, closing on each other: they interact through their paste film
+// from a gap of paste_film_m (0.25 mm in the shipped set). Listed at a gap of 0.6 mm, between the
+// skin (0.5 mm) and skin + film: the pair must be in the list from the first build, so that the
+// film force acts when the wires close to 0.2 mm before the next rebuild. (The fibre chunks'
+// boxes once lacked the film: the pair was missed until the next rebuild.)
+TEST(PairList, ListsWirePairsWithinTheirPasteFilm) {
+  WorldConfig cfg;
+  cfg.skin_m = 0.5e-3;
+  cfg.skin_max_m = 0.0;  // fixed skin
+  cfg.gravity_m_per_s2 = Vec3::Zero();
+  cfg.sfrscc.clump_clump.paste_film_m = 0.25e-3;
+  World w(cfg);
+  FibreShape shape;
+  shape.kind = FibreShape::Kind::kStraight;
+  w.set_fibre_geometry(FibreGeometry::build(shape));
+  const double r_f = w.fibre_geometry().sphere_radius_m;
+  const double gap0_m = 0.6e-3;
+  const int steps = 20;
+  const double dt_s = 1e-5;  // below the stable limit of the wires (about 3e-5 s)
+  // Each wire moves 0.2 mm in `steps` steps: less than half the skin, so no rebuild is due.
+  const double v_m_per_s = 0.2e-3 / (steps * dt_s);
+  w.add_fibre(Vec3(0, 0, 0), Quat::Identity(), Vec3(0, v_m_per_s, 0));
+  w.add_fibre(Vec3(0, 2 * r_f + gap0_m, 0), Quat::Identity(), Vec3(0, -v_m_per_s, 0));
+  w.set_time_step(dt_s);
+  w.step(1);
+  EXPECT_GT(w.stats().pairs, 0u) << "a wire pair within skin + film must be listed";
+  w.step(steps - 1);
+  const double gap_m = (w.fibres().position_m[1] - w.fibres().position_m[0]).norm() - 2 * r_f;
+  ASSERT_EQ(w.stats().rebuilds, 1u);
+  ASSERT_LT(gap_m, cfg.sfrscc.clump_clump.paste_film_m);
+  EXPECT_GT(w.contacts_of_class(PairClass::kClumpClump), 0u) << "gap " << gap_m * 1e3 << " mm";
+}
+
 }  // namespace
 }  // namespace sfrscc::core
