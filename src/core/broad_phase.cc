@@ -46,13 +46,31 @@ struct BroadPhase::Impl {
     return btDbvtVolume::FromMM(to_bt(boxes[h].first, -kFloatPad_m), to_bt(boxes[h].second, kFloatPad_m));
   }
 
-  // Every proxy moved since the last query (the world moves all of them at a rebuild): the
-  // tree is built again by insertion, O(N log N). Measured on a C1 cast restart (1 thread):
-  // 117 steps/s, against 101 with an optimizeTopDown pass after the inserts; updating each
-  // leaf in place (remove + reinsert) was no faster on the c1fibres bench case.
+  // Every proxy moved since the last query (the world moves all of them at a rebuild), so the
+  // tree's inner nodes are built again from scratch around the same leaves: the leaves get their
+  // new boxes, then btDbvt::optimizeTopDown drops the inner nodes and splits the leaf set
+  // top-down (at the centre of the leaves' bounds, along the axis that halves them best),
+  // O(N log N) without the per-leaf descent of an insertion. Groups of at most kBottomUpLeaves
+  // are joined bottom-up (that pass is cubic in the group size, hence small groups).
+  // Measured on B1b (20,000 spheres, 1 thread, 3,000 steps): see tests/bench/README.md.
+  // Earlier choices: the tree built again by insertion (session 1: 117 steps/s on a C1 cast
+  // restart, against 101 with an optimizeTopDown(128) pass after the inserts); each leaf updated
+  // in place (remove + reinsert) was no faster on the c1fibres bench case.
+  static constexpr int kBottomUpLeaves = 4;
+  std::vector<btDbvtNode*> leaf;  // per handle
+
   void rebuild_tree() {
-    tree.clear();
-    for (size_t h = 0; h < boxes.size(); ++h) tree.insert(volume(h), reinterpret_cast<void*>(uintptr_t(h)));
+    if (leaf.size() != boxes.size() || tree.m_root == nullptr) {
+      // First query, or proxies were added: insert the new leaves.
+      if (leaf.size() > boxes.size()) {
+        tree.clear();
+        leaf.clear();
+      }
+      for (size_t h = leaf.size(); h < boxes.size(); ++h)
+        leaf.push_back(tree.insert(volume(h), reinterpret_cast<void*>(uintptr_t(h))));
+    }
+    for (size_t h = 0; h < boxes.size(); ++h) leaf[h]->volume = volume(h);
+    tree.optimizeTopDown(kBottomUpLeaves);
     dirty = false;
   }
 };

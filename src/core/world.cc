@@ -242,12 +242,17 @@ void World::update_fibre_angular_velocity() {
 
 bool World::needs_rebuild() const {
   if (rebuild_needed_) return true;
-  // Largest displacement beyond half the body's own skin (> 0: the list may miss a pair).
+  // > 0 when some body moved beyond half its own skin (the list may miss a pair); only the sign
+  // is used (elements in squared lengths, fibres in lengths).
   double excess = -1;
   const long ne = long(elements_.size()), nf = long(fibres_.size());
+  // Elements in squares (no square root per element): |dx|^2 - (s/2)^2 > 0 iff |dx| > s/2. Which
+  // step rebuilds does not change the forces (the list holds every pair within reach either way).
 #pragma omp parallel for reduction(max : excess) schedule(static) if (ne > kParallelMin)
-  for (long e = 0; e < ne; ++e)
-    excess = std::max(excess, (elements_.position_m[e] - element_ref_m_[e]).norm() - 0.5 * element_skin_m_[e]);
+  for (long e = 0; e < ne; ++e) {
+    const double half_skin = 0.5 * element_skin_m_[e];
+    excess = std::max(excess, (elements_.position_m[e] - element_ref_m_[e]).squaredNorm() - half_skin * half_skin);
+  }
   const double reach = fibre_geometry_.bounding_radius_m;
   // Member k sits at X + R m_k, so it has moved at most |dX| + theta r_max, and also at most
   // |dX| + sum_axis |(R - R_ref) e_axis| max_k |m_k,axis| (triangle inequality column by column):
@@ -323,7 +328,29 @@ void World::drift(double h) {
   }
 }
 
+namespace {
+// Sum of every component. NaN and +-inf propagate through a sum (inf - inf is NaN), so a finite
+// sum proves every term finite; three accumulators keep the adds independent (no -ffast-math).
+double component_sum(const std::vector<Vec3>& a) {
+  double s0 = 0, s1 = 0, s2 = 0;
+  for (const Vec3& v : a) {
+    s0 += v[0];
+    s1 += v[1];
+    s2 += v[2];
+  }
+  return s0 + s1 + s2;
+}
+}  // namespace
+
 void World::check_finite() const {
+  // Fast path, once per step: one streaming sum over the checked arrays. A non-finite sum (a NaN,
+  // an inf, or, harmlessly, an overflow of huge finite values) sends us to the scan below, which
+  // names the first bad body.
+  const double sum = component_sum(elements_.position_m) + component_sum(elements_.velocity_m_per_s) +
+                     component_sum(elements_.force_N) + component_sum(fibres_.position_m) +
+                     component_sum(fibres_.velocity_m_per_s) + component_sum(fibres_.force_N) +
+                     component_sum(fibres_.torque_N_m);
+  if (std::isfinite(sum)) return;
   for (size_t e = 0; e < elements_.size(); ++e) {
     if (!elements_.position_m[e].allFinite() || !elements_.velocity_m_per_s[e].allFinite() ||
         !elements_.force_N[e].allFinite()) {
