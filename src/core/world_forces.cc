@@ -190,6 +190,43 @@ void World::evaluate_pairs() {
   const double r_f = fibre_geometry_.sphere_radius_m;
   const auto& E = elements_;
   const auto& F = fibres_;
+  // One thread: add the forces to the bodies in pair order here (Pairs::scattered); the
+  // per-pair outputs and the gather pass (reads scattered over the pair arrays) are skipped.
+  const bool scatter = omp_get_max_threads() == 1;
+  P.scattered = scatter;
+  if (scatter) {
+    const Vec3 g = config_.gravity_m_per_s2;
+    for (size_t e = 0; e < E.size(); ++e) {
+      elements_.force_N[e] = E.mass_kg[e] * g;  // as the gather starts its sums
+      elements_.torque_N_m[e] = Vec3::Zero();
+    }
+    P.member_force_N.resize(F.size() * M);
+    P.member_torque_N_m.resize(F.size() * M);
+    P.member_touched.assign(F.size() * M, 0);
+  }
+  // Adds one side's share to its sphere, with the operations of gather_forces (f = f + F on the
+  // a side, f = f - F on the b side; a member's sums start from zero).
+  auto scatter_to = [&](uint32_t id, int side, const Vec3& f_on_a, const Vec3& torque) {
+    if (is_wall(id)) return;
+    Vec3* f;
+    Vec3* t;
+    if (is_member(id)) {
+      const uint32_t s = id & ~kFibreBit;
+      if (!P.member_touched[s]) {
+        P.member_touched[s] = 1;
+        P.member_force_N[s].setZero();
+        P.member_torque_N_m[s].setZero();
+      }
+      f = &P.member_force_N[s];
+      t = &P.member_torque_N_m[s];
+    } else {
+      f = &elements_.force_N[id];
+      t = &elements_.torque_N_m[id];
+    }
+    if (side == 1) *f -= f_on_a;
+    else *f += f_on_a;
+    *t += torque;
+  };
   const auto& sp = config_.sfrscc;
   const auto& hk = config_.hooke;
   const bool hooke = config_.model == ContactModel::kLinearHooke;
@@ -199,7 +236,7 @@ void World::evaluate_pairs() {
       {sp.tangential_ball_ball, dt}, {sp.tangential_ball_clump, dt}, {sp.tangential_clump_clump, dt},
       {sp.tangential_ball_wall, dt}, {sp.tangential_clump_wall, dt}};
   size_t active_count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : active_count) if (np > kParallelMin)
+#pragma omp parallel for schedule(static) reduction(+ : active_count) if (np > kParallelMin && !scatter)
   for (long p = 0; p < np; ++p) {
     const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
     const PairClass cls = P.cls[p];
@@ -353,9 +390,17 @@ void World::evaluate_pairs() {
     const Vec3 v_t = v_rel - n * n.dot(v_rel);
     const Vec3 f_t = hooke ? linear_hooke_tangential_N(hk.k_t_N_per_m, hk.mu, n, v_t, dt, f_n, h.shear_force_N)
                            : bingham_hooke_force_N(tangential[int(cls)], n, v_t, f_n, mu, h.shear_force_N);
-    P.force_on_a_N[p] = f_n * n + f_t;
-    P.torque_a_N_m[p] = (-la * n).cross(f_t);
-    P.torque_b_N_m[p] = (lb * n).cross(-f_t);
+    const Vec3 force_on_a = f_n * n + f_t;
+    const Vec3 torque_a = (-la * n).cross(f_t);
+    const Vec3 torque_b = (lb * n).cross(-f_t);
+    if (scatter) {
+      scatter_to(a, 0, force_on_a, torque_a);
+      scatter_to(b, 1, force_on_a, torque_b);
+    } else {
+      P.force_on_a_N[p] = force_on_a;
+      P.torque_a_N_m[p] = torque_a;
+      P.torque_b_N_m[p] = torque_b;
+    }
     P.active[p] = 1;
     h.touching = 1;
     ++active_count;
@@ -371,51 +416,71 @@ void World::gather_forces() {
   const long ne = long(E.size()), nf = long(F.size());
   const size_t M = fibre_geometry_.member_m.size();
   const Vec3 g = config_.gravity_m_per_s2;
+  if (!P.scattered) {
 #pragma omp parallel for schedule(static) if (ne > kParallelMin)
-  for (long e = 0; e < ne; ++e) {
-    Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
-    for (uint32_t i = P.element_offset[e]; i < P.element_offset[e + 1]; ++i) {
-      const uint32_t p = P.element_entry[i] >> 1;
-      if (!P.active[p]) continue;  // its force arrays are stale: not written while apart
-      if (P.element_entry[i] & 1) {
-        f -= P.force_on_a_N[p];
-        t += P.torque_b_N_m[p];
-      } else {
-        f += P.force_on_a_N[p];
-        t += P.torque_a_N_m[p];
-      }
-    }
-    E.force_N[e] = f;
-    E.torque_N_m[e] = t;
-  }
-  const double m_f = fibre_geometry_.mass_kg;
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
-  for (long fi = 0; fi < nf; ++fi) {
-    Vec3 f = m_f * g, t = Vec3::Zero();
-    const Vec3 X = F.position_m[fi];
-    for (size_t k = 0; k < M; ++k) {
-      const size_t s = size_t(fi) * M + k;
-      Vec3 fk = Vec3::Zero(), tk = Vec3::Zero();
-      bool any = false;
-      for (uint32_t i = P.member_offset[s]; i < P.member_offset[s + 1]; ++i) {
-        const uint32_t p = P.member_entry[i] >> 1;
-        if (!P.active[p]) continue;
-        any = true;
-        if (P.member_entry[i] & 1) {
-          fk -= P.force_on_a_N[p];
-          tk += P.torque_b_N_m[p];
+    for (long e = 0; e < ne; ++e) {
+      Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
+      for (uint32_t i = P.element_offset[e]; i < P.element_offset[e + 1]; ++i) {
+        const uint32_t p = P.element_entry[i] >> 1;
+        if (!P.active[p]) continue;  // its force arrays are stale: not written while apart
+        if (P.element_entry[i] & 1) {
+          f -= P.force_on_a_N[p];
+          t += P.torque_b_N_m[p];
         } else {
-          fk += P.force_on_a_N[p];
-          tk += P.torque_a_N_m[p];
+          f += P.force_on_a_N[p];
+          t += P.torque_a_N_m[p];
         }
       }
-      if (!any) continue;
-      f += fk;
-      t += (F.member_position_m[s] - X).cross(fk) + tk;
+      E.force_N[e] = f;
+      E.torque_N_m[e] = t;
     }
-    F.force_N[fi] = f;
-    F.torque_N_m[fi] = t;
   }
+  // Per fibre: the members' sums (force, and torque about the centroid), member by member.
+  // member_sum(s, fk, tk) is false for a member without an active pair.
+  auto fibre_sums = [&](auto&& member_sum) {
+    const double m_f = fibre_geometry_.mass_kg;
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+    for (long fi = 0; fi < nf; ++fi) {
+      Vec3 f = m_f * g, t = Vec3::Zero();
+      const Vec3 X = F.position_m[fi];
+      for (size_t k = 0; k < M; ++k) {
+        const size_t s = size_t(fi) * M + k;
+        Vec3 fk, tk;
+        if (!member_sum(s, fk, tk)) continue;
+        f += fk;
+        t += (F.member_position_m[s] - X).cross(fk) + tk;
+      }
+      F.force_N[fi] = f;
+      F.torque_N_m[fi] = t;
+    }
+  };
+  if (P.scattered) {
+    fibre_sums([&](size_t s, Vec3& fk, Vec3& tk) {
+      if (!P.member_touched[s]) return false;
+      fk = P.member_force_N[s];
+      tk = P.member_torque_N_m[s];
+      return true;
+    });
+    return;
+  }
+  fibre_sums([&](size_t s, Vec3& fk, Vec3& tk) {
+    fk.setZero();
+    tk.setZero();
+    bool any = false;
+    for (uint32_t i = P.member_offset[s]; i < P.member_offset[s + 1]; ++i) {
+      const uint32_t p = P.member_entry[i] >> 1;
+      if (!P.active[p]) continue;
+      any = true;
+      if (P.member_entry[i] & 1) {
+        fk -= P.force_on_a_N[p];
+        tk += P.torque_b_N_m[p];
+      } else {
+        fk += P.force_on_a_N[p];
+        tk += P.torque_a_N_m[p];
+      }
+    }
+    return any;
+  });
 }
 
 size_t World::contacts_of_class(PairClass c) const {

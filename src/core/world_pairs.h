@@ -23,6 +23,13 @@ struct World::Pairs {
   std::vector<uint8_t> active;
   // Gather lists (CSR): entries are pair*2 + side (0: the pair's a, 1: its b).
   std::vector<uint32_t> element_offset, element_entry, member_offset, member_entry;
+  // One thread: evaluate_pairs adds each pair's force to its bodies as it goes (in pair order,
+  // the order of the gather lists, so the sums are bit-identical to the gather's) instead of
+  // writing the per-pair outputs; fibre members collect theirs here, and a member's sum is valid
+  // only where member_touched is set (zeroed at its first pair of the step).
+  bool scattered = false;
+  std::vector<Vec3> member_force_N, member_torque_N_m;
+  std::vector<uint8_t> member_touched;
 
   size_t size() const { return key.size(); }
   void resize(size_t n) {

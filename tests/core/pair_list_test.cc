@@ -2,6 +2,7 @@
 // boxes, and the forces, hence the trajectories, do not depend on the Verlet skin (fixed or
 // per body from its speed), only the number of rebuilds and listed pairs do.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <set>
@@ -127,6 +128,25 @@ TEST(PairList, TrajectoriesDoNotDependOnTheSkin) {
   // lists fewer pairs than the thick one.
   EXPECT_LT(adaptive.stats.rebuilds, thin.stats.rebuilds / 2);
   EXPECT_LT(adaptive.max_pairs, thick.max_pairs);
+}
+
+// One thread adds each pair's force to its bodies during the pair loop; more threads write per-pair
+// forces and gather them per body afterwards. Both sum in pair order: the trajectories of
+// elements and hooked fibres are bit-identical.
+TEST(PairList, OneThreadScatterMatchesTheGather) {
+  omp_set_num_threads(1);
+  const DropRun one = drop(0.5e-3, 0.0);
+  omp_set_num_threads(2);
+  const DropRun two = drop(0.5e-3, 0.0);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_GT(one.stats.contacts, 10u);
+  ASSERT_EQ(one.element_x.size(), two.element_x.size());
+  for (size_t i = 0; i < one.element_x.size(); ++i) ASSERT_EQ(one.element_x[i], two.element_x[i]) << "element " << i;
+  ASSERT_FALSE(one.fibre_x.empty());
+  for (size_t f = 0; f < one.fibre_x.size(); ++f) {
+    ASSERT_EQ(one.fibre_x[f], two.fibre_x[f]) << "fibre " << f;
+    ASSERT_EQ(one.fibre_q[f].coeffs(), two.fibre_q[f].coeffs()) << "fibre " << f;
+  }
 }
 
 // Two straight wires side by side, closing on each other: they interact through their paste film
