@@ -27,10 +27,11 @@ set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # Wall-time estimate printed at the start: minutes of the whole 2-core machine per cast, per mix
-# (two casts at once on one thread each take twice these each). Measured in session 4 with the
-# calibrated set (the pour over the whole mould), --jobs 2 --threads 1: C1 7.1-8.7 min
-# (47,000-56,000 steps), C2 10.8-15.0 min, C3 17.9-20.4 min; i.e. 4 / 7 / 10 min of the machine.
-declare -A EST_CAST_MIN=([c1]=4 [c2]=7 [c3]=10)
+# (two casts at once on one thread each take twice these each). Measured in session 5 with the
+# shipped set, --jobs 2 --threads 1, for the casts that ran with nothing but each other beside
+# them: C1 5.9-6.3 min (47,000-56,000 steps), C2 9.2 min, C3 14.5 min; i.e. 3 / 5 / 7 min of the
+# machine. (Session 4, before the one-thread scatter: 4 / 7 / 10.)
+declare -A EST_CAST_MIN=([c1]=3 [c2]=5 [c3]=7)
 EST_CAST_MIN_OTHER=30   # a mix not in the table
 EST_SLUMP_MIN=14        # 3 slump runs of 8-10 min on one core each (session 4, to a stopped flow), beside the casts
 EST_TESTS_MIN=3         # the core + analysis suites
