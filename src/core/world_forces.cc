@@ -177,6 +177,11 @@ void World::rebuild() {
       else next.element_entry[fill_e[id]++] = uint32_t(p * 2 + side);
     }
   }
+  // The one-thread scatter's member sums are scratch of every step: keep their storage (12 MB
+  // for the C3 cube) instead of allocating it again after each rebuild.
+  next.member_force_N.swap(pairs_->member_force_N);
+  next.member_torque_N_m.swap(pairs_->member_torque_N_m);
+  next.member_touched.swap(pairs_->member_touched);
   *pairs_ = std::move(next);
   rebuild_needed_ = false;
   ++stats_.rebuilds;
