@@ -421,21 +421,30 @@ void World::gather_forces() {
   const long ne = long(E.size()), nf = long(F.size());
   const size_t M = fibre_geometry_.member_m.size();
   const Vec3 g = config_.gravity_m_per_s2;
+  // Adds the active pairs of one sphere's gather list (CSR row `row`) to f and t, in pair order;
+  // false if none was active. An inactive pair's force arrays are stale (not written while apart).
+  auto add_row = [&](const std::vector<uint32_t>& offset, const std::vector<uint32_t>& entry, size_t row, Vec3& f,
+                     Vec3& t) {
+    bool any = false;
+    for (uint32_t i = offset[row]; i < offset[row + 1]; ++i) {
+      const uint32_t p = entry[i] >> 1;
+      if (!P.active[p]) continue;
+      any = true;
+      if (entry[i] & 1) {
+        f -= P.force_on_a_N[p];
+        t += P.torque_b_N_m[p];
+      } else {
+        f += P.force_on_a_N[p];
+        t += P.torque_a_N_m[p];
+      }
+    }
+    return any;
+  };
   if (!P.scattered) {
 #pragma omp parallel for schedule(static) if (ne > kParallelMin)
     for (long e = 0; e < ne; ++e) {
       Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
-      for (uint32_t i = P.element_offset[e]; i < P.element_offset[e + 1]; ++i) {
-        const uint32_t p = P.element_entry[i] >> 1;
-        if (!P.active[p]) continue;  // its force arrays are stale: not written while apart
-        if (P.element_entry[i] & 1) {
-          f -= P.force_on_a_N[p];
-          t += P.torque_b_N_m[p];
-        } else {
-          f += P.force_on_a_N[p];
-          t += P.torque_a_N_m[p];
-        }
-      }
+      add_row(P.element_offset, P.element_entry, size_t(e), f, t);
       E.force_N[e] = f;
       E.torque_N_m[e] = t;
     }
@@ -471,20 +480,7 @@ void World::gather_forces() {
   fibre_sums([&](size_t s, Vec3& fk, Vec3& tk) {
     fk.setZero();
     tk.setZero();
-    bool any = false;
-    for (uint32_t i = P.member_offset[s]; i < P.member_offset[s + 1]; ++i) {
-      const uint32_t p = P.member_entry[i] >> 1;
-      if (!P.active[p]) continue;
-      any = true;
-      if (P.member_entry[i] & 1) {
-        fk -= P.force_on_a_N[p];
-        tk += P.torque_b_N_m[p];
-      } else {
-        fk += P.force_on_a_N[p];
-        tk += P.torque_a_N_m[p];
-      }
-    }
-    return any;
+    return add_row(P.member_offset, P.member_entry, s, fk, tk);
   });
 }
 
