@@ -1,6 +1,7 @@
 #include "core/broad_phase.h"
 
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
+#include <omp.h>
 
 #include <algorithm>
 
@@ -96,11 +97,53 @@ int BroadPhase::proxy_count() const { return static_cast<int>(impl_->boxes.size(
 void BroadPhase::find_pairs(std::vector<std::pair<uint64_t, uint64_t>>& out) {
   if (impl_->dirty) impl_->rebuild_tree();
   out.clear();
-  Impl::Collector collector;
-  collector.self = impl_.get();
-  collector.out = &out;
-  // The order follows the tree's shape (its history); World sorts the sphere pairs it derives.
-  impl_->tree.collideTT(impl_->tree.m_root, impl_->tree.m_root, collector);
+  const btDbvtNode* root = impl_->tree.m_root;
+  if (root == nullptr) return;
+  // The self-collision of the tree splits into independent node pairs: self(n) = self(n0) +
+  // self(n1) + cross(n0, n1), and cross(a, b) = the four child crosses when the boxes of a and b
+  // overlap (none otherwise). A few levels of that expansion give tasks enough for the threads;
+  // each task is a btDbvt::collideTT of its own (that traversal keeps its stack locally, so
+  // concurrent traversals of the unchanged tree are safe) into the thread's own list.
+  using Task = std::pair<const btDbvtNode*, const btDbvtNode*>;
+  std::vector<Task> tasks{{root, root}};
+  const int threads = omp_get_max_threads();
+  const size_t wanted = threads > 1 ? size_t(32 * threads) : 1;
+  for (bool split = true; split && tasks.size() < wanted;) {
+    split = false;
+    std::vector<Task> next;
+    for (const Task& t : tasks) {
+      const btDbvtNode *a = t.first, *b = t.second;
+      if (a == b && a->isinternal()) {
+        next.insert(next.end(), {{a->childs[0], a->childs[0]}, {a->childs[1], a->childs[1]}, {a->childs[0], a->childs[1]}});
+        split = true;
+      } else if (a != b && a->isinternal() && b->isinternal()) {
+        if (!Intersect(a->volume, b->volume)) continue;
+        for (const btDbvtNode* ca : a->childs)
+          for (const btDbvtNode* cb : b->childs) next.emplace_back(ca, cb);
+        split = true;
+      } else {
+        next.push_back(t);  // a leaf on one side: collideTT descends the other
+      }
+    }
+    tasks.swap(next);
+  }
+  std::vector<std::vector<std::pair<uint64_t, uint64_t>>> local(static_cast<size_t>(threads));
+  const long nt = long(tasks.size());
+#pragma omp parallel if (nt > 1)
+  {
+    Impl::Collector collector;
+    collector.self = impl_.get();
+    collector.out = &local[size_t(omp_get_thread_num())];
+    // Dynamic: the tasks differ in size by orders of magnitude.
+#pragma omp for schedule(dynamic, 1)
+    for (long i = 0; i < nt; ++i) impl_->tree.collideTT(tasks[size_t(i)].first, tasks[size_t(i)].second, collector);
+  }
+  // The order follows the tree's shape and the threads' timing; World sorts the sphere pairs it
+  // derives, so nothing downstream depends on it.
+  size_t total = 0;
+  for (const auto& l : local) total += l.size();
+  out.reserve(total);
+  for (const auto& l : local) out.insert(out.end(), l.begin(), l.end());
 }
 
 }  // namespace sfrscc::core

@@ -6,7 +6,7 @@
 //    gDbvtMargin, 0.05 = 50 mm in SI, is not involved): the caller puts its own Verlet skin
 //    into the AABBs, and the pairs are exactly the overlapping boxes at the query;
 //  - traversal order depends on the tree's history: pairs come in no defined order;
-//  - not thread-safe: call from one thread.
+//  - not thread-safe: call from one thread (the query itself runs on the OpenMP threads).
 #pragma once
 
 #include <cstdint>

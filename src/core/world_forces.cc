@@ -241,7 +241,11 @@ void World::evaluate_pairs() {
       {sp.tangential_ball_ball, dt}, {sp.tangential_ball_clump, dt}, {sp.tangential_clump_clump, dt},
       {sp.tangential_ball_wall, dt}, {sp.tangential_clump_wall, dt}};
   size_t active_count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : active_count) if (np > kParallelMin && !scatter)
+  // Dynamic chunks: the cost per pair differs by class and state (a pair in contact costs several
+  // times one rejected on its distance, and the list is sorted by body, so the classes come in
+  // runs): halves of the list differed by a third in a C3 cast on two threads. The results do
+  // not depend on which thread evaluates a pair (per-pair outputs, gathered in pair order).
+#pragma omp parallel for schedule(dynamic, 2048) reduction(+ : active_count) if (np > kParallelMin && !scatter)
   for (long p = 0; p < np; ++p) {
     const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
     const PairClass cls = P.cls[p];
@@ -453,7 +457,8 @@ void World::gather_forces() {
   // member_sum(s, fk, tk) is false for a member without an active pair.
   auto fibre_sums = [&](auto&& member_sum) {
     const double m_f = fibre_geometry_.mass_kg;
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+    // Dynamic: the fibres' contact counts differ (those in the bulk against those still falling).
+#pragma omp parallel for schedule(dynamic, 32) if (nf > kParallelMin)
     for (long fi = 0; fi < nf; ++fi) {
       Vec3 f = m_f * g, t = Vec3::Zero();
       const Vec3 X = F.position_m[fi];

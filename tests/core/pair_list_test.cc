@@ -16,55 +16,62 @@ namespace sfrscc::core {
 namespace {
 
 TEST(BroadPhase, FindsTheOverlappingBoxesButNoneWithinOneFibre) {
-  Rng rng(11);
-  BroadPhase bp;
-  std::vector<uint64_t> tag;
-  std::vector<std::pair<Vec3, Vec3>> box;
-  auto add = [&](uint64_t t) {
-    const Vec3 lo(rng.uniform(0, 0.1), rng.uniform(0, 0.1), rng.uniform(0, 0.1));
-    const Vec3 hi = lo + Vec3(rng.uniform(1e-3, 0.02), rng.uniform(1e-3, 0.02), rng.uniform(1e-3, 0.02));
-    tag.push_back(t);
-    box.emplace_back(lo, hi);
-    return bp.add_proxy(t, lo, hi);
-  };
-  for (uint32_t e = 0; e < 300; ++e) add(ProxyTag::element(e));
-  for (uint32_t f = 0; f < 40; ++f)
-    for (uint32_t c = 0; c < 9; ++c) add(ProxyTag::fibre_chunk(f, c));
-  // The pairs whose boxes, each grown by pad_m, overlap.
-  auto brute_force = [&](double pad_m) {
-    std::set<std::pair<uint64_t, uint64_t>> s;
-    for (size_t i = 0; i < tag.size(); ++i)
-      for (size_t j = i + 1; j < tag.size(); ++j) {
-        const bool apart = (box[i].first.array() - 2 * pad_m > box[j].second.array()).any() ||
-                           (box[j].first.array() - 2 * pad_m > box[i].second.array()).any();
-        const bool same_fibre = ProxyTag::is_fibre(tag[i]) && ProxyTag::is_fibre(tag[j]) &&
-                                ProxyTag::body(tag[i]) == ProxyTag::body(tag[j]);
-        if (!apart && !same_fibre) s.emplace(std::min(tag[i], tag[j]), std::max(tag[i], tag[j]));
+  // The query splits the tree's self-collision into tasks for the threads: one and three
+  // threads must find the same pairs, each once.
+  for (int threads : {1, 3}) {
+    SCOPED_TRACE(threads);
+    omp_set_num_threads(threads);
+    Rng rng(11);
+    BroadPhase bp;
+    std::vector<uint64_t> tag;
+    std::vector<std::pair<Vec3, Vec3>> box;
+    auto add = [&](uint64_t t) {
+      const Vec3 lo(rng.uniform(0, 0.1), rng.uniform(0, 0.1), rng.uniform(0, 0.1));
+      const Vec3 hi = lo + Vec3(rng.uniform(1e-3, 0.02), rng.uniform(1e-3, 0.02), rng.uniform(1e-3, 0.02));
+      tag.push_back(t);
+      box.emplace_back(lo, hi);
+      return bp.add_proxy(t, lo, hi);
+    };
+    for (uint32_t e = 0; e < 300; ++e) add(ProxyTag::element(e));
+    for (uint32_t f = 0; f < 40; ++f)
+      for (uint32_t c = 0; c < 9; ++c) add(ProxyTag::fibre_chunk(f, c));
+    // The pairs whose boxes, each grown by pad_m, overlap.
+    auto brute_force = [&](double pad_m) {
+      std::set<std::pair<uint64_t, uint64_t>> s;
+      for (size_t i = 0; i < tag.size(); ++i)
+        for (size_t j = i + 1; j < tag.size(); ++j) {
+          const bool apart = (box[i].first.array() - 2 * pad_m > box[j].second.array()).any() ||
+                             (box[j].first.array() - 2 * pad_m > box[i].second.array()).any();
+          const bool same_fibre = ProxyTag::is_fibre(tag[i]) && ProxyTag::is_fibre(tag[j]) &&
+                                  ProxyTag::body(tag[i]) == ProxyTag::body(tag[j]);
+          if (!apart && !same_fibre) s.emplace(std::min(tag[i], tag[j]), std::max(tag[i], tag[j]));
+        }
+      return s;
+    };
+    for (int round = 0; round < 4; ++round) {
+      std::vector<std::pair<uint64_t, uint64_t>> found;
+      bp.find_pairs(found);
+      const std::set<std::pair<uint64_t, uint64_t>> got(found.begin(), found.end());
+      EXPECT_EQ(got.size(), found.size()) << "a pair was reported twice";
+      // Every overlap is found; a pair of boxes closer than Bullet's single-precision padding
+      // (1 um per side, broad_phase.cc) may be reported as well, nothing beyond it.
+      const auto expected = brute_force(0.0), loose = brute_force(2e-6);
+      ASSERT_GT(expected.size(), 100u);  // the case must have overlaps to find
+      for (const auto& pr : expected) EXPECT_EQ(got.count(pr), 1u) << "missed " << pr.first << "-" << pr.second << ", round " << round;
+      for (const auto& pr : got) EXPECT_EQ(loose.count(pr), 1u) << "spurious " << pr.first << "-" << pr.second << ", round " << round;
+      EXPECT_LE(got.size(), expected.size() + 2) << "round " << round;
+      // Move every box (as a Verlet rebuild does) and query again.
+      for (size_t h = 0; h < box.size(); ++h) {
+        const Vec3 d(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01));
+        box[h] = {box[h].first + d, box[h].second + d};
+        bp.set_aabb(int(h), box[h].first, box[h].second);
       }
-    return s;
-  };
-  for (int round = 0; round < 4; ++round) {
-    std::vector<std::pair<uint64_t, uint64_t>> found;
-    bp.find_pairs(found);
-    const std::set<std::pair<uint64_t, uint64_t>> got(found.begin(), found.end());
-    EXPECT_EQ(got.size(), found.size()) << "a pair was reported twice";
-    // Every overlap is found; a pair of boxes closer than Bullet's single-precision padding
-    // (1 um per side, broad_phase.cc) may be reported as well, nothing beyond it.
-    const auto expected = brute_force(0.0), loose = brute_force(2e-6);
-    ASSERT_GT(expected.size(), 100u);  // the case must have overlaps to find
-    for (const auto& pr : expected) EXPECT_EQ(got.count(pr), 1u) << "missed " << pr.first << "-" << pr.second << ", round " << round;
-    for (const auto& pr : got) EXPECT_EQ(loose.count(pr), 1u) << "spurious " << pr.first << "-" << pr.second << ", round " << round;
-    EXPECT_LE(got.size(), expected.size() + 2) << "round " << round;
-    // Move every box (as a Verlet rebuild does) and query again.
-    for (size_t h = 0; h < box.size(); ++h) {
-      const Vec3 d(rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01));
-      box[h] = {box[h].first + d, box[h].second + d};
-      bp.set_aabb(int(h), box[h].first, box[h].second);
+      // Bodies join between queries (the pour adds elements during a cast).
+      if (round == 0)
+        for (uint32_t e = 300; e < 340; ++e) add(ProxyTag::element(e));
     }
-    // Bodies join between queries (the pour adds elements during a cast).
-    if (round == 0)
-      for (uint32_t e = 300; e < 340; ++e) add(ProxyTag::element(e));
   }
+  omp_set_num_threads(omp_get_num_procs());
 }
 
 struct DropRun {
