@@ -10,7 +10,18 @@ target_include_directories(sfrscc_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # file uses the C API only.
 target_link_libraries(sfrscc_io PUBLIC yaml-cpp PRIVATE hdf5::hdf5)
 
-# The version written into every cast file (root attribute program_version) is the package's.
+# The version written into every cast file (root attribute program_version) is the package's,
+# with the git commit of the source tree looked up at every build (revision.cmake), not only when
+# CMake configures.
+set(SFRSCC_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/io/revision.h)
+add_custom_target(sfrscc_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SFRSCC_REVISION_HEADER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/revision.cmake
+  BYPRODUCTS ${SFRSCC_REVISION_HEADER}
+  COMMENT "sfrscc_dem: git revision for the cast files"
+  VERBATIM)
+add_dependencies(sfrscc_io sfrscc_revision)
+target_include_directories(sfrscc_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(READ ${PROJECT_SOURCE_DIR}/package.xml SFRSCC_PACKAGE_XML)
 string(REGEX MATCH "<version>([^<]+)</version>" _ "${SFRSCC_PACKAGE_XML}")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/package.xml)

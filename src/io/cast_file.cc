@@ -1,6 +1,7 @@
 // HDF5 cast file (see cast_file.h for the layout and the crash-safety design). HDF5 C API:
 // it gives direct control over the property lists that the crash safety relies on.
 #include "io/cast_file.h"
+#include "io/revision.h"
 
 #include <hdf5.h>
 
@@ -22,7 +23,9 @@ namespace sfrscc::io {
 
 static_assert(std::is_same_v<hid_t, int64_t>, "cast_file.h stores hid_t as int64_t (HDF5 >= 1.10)");
 
-std::string default_program_version() { return SFRSCC_PROGRAM_VERSION; }
+// "sfrscc_dem 0.1.0 (git 082074b1c2d3)": the package version and the commit built from
+// ("-dirty" when the tree had uncommitted changes).
+std::string default_program_version() { return SFRSCC_PROGRAM_VERSION " (git " SFRSCC_GIT_REVISION ")"; }
 
 std::string snapshot_group_path(std::size_t index) {
   char name[32];

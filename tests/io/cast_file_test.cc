@@ -166,7 +166,13 @@ TEST_F(CastFileTest, SelfDescribingAttributesAndUnits) {
   H5Aclose(version_attribute);
   EXPECT_EQ(version, 1);
   EXPECT_FALSE(string_attribute(f, "created_utc").empty());
-  EXPECT_NE(string_attribute(f, "program_version").find("sfrscc_dem"), std::string::npos);
+  // "sfrscc_dem 0.1.0 (git <commit>)": the package version and the commit it was built from.
+  const std::string program = string_attribute(f, "program_version");
+  EXPECT_EQ(program.rfind("sfrscc_dem ", 0), 0u) << program;
+  const size_t git = program.find(" (git ");
+  ASSERT_NE(git, std::string::npos) << program;
+  EXPECT_GT(program.size(), git + 7) << "no revision in " << program;
+  EXPECT_EQ(program.back(), ')') << program;
   for (const char* group : {"/snapshots/000000", "/snapshots/000001", "/snapshots/000002", "/final"}) {
     const hid_t g = H5Gopen2(f, group, H5P_DEFAULT);
     ASSERT_GE(g, 0) << group;
