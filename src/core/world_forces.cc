@@ -20,6 +20,9 @@ inline bool is_wall(uint32_t id) { return (id & kWallBit) == kWallBit; }
 inline bool is_member(uint32_t id) { return (id & kWallBit) == kFibreBit; }
 inline uint64_t pair_key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
 
+// Pair lists from this length on are evaluated in dynamic chunks (evaluate_pairs).
+constexpr long kDynamicPairs = 65536;
+
 PairClass classify(uint32_t a, uint32_t b) {
   // a < b: an element is always a, a wall always b.
   if (is_wall(b)) return is_member(a) ? PairClass::kClumpWall : PairClass::kBallWall;
@@ -241,11 +244,16 @@ void World::evaluate_pairs() {
       {sp.tangential_ball_ball, dt}, {sp.tangential_ball_clump, dt}, {sp.tangential_clump_clump, dt},
       {sp.tangential_ball_wall, dt}, {sp.tangential_clump_wall, dt}};
   size_t active_count = 0;
-  // Dynamic chunks: the cost per pair differs by class and state (a pair in contact costs several
-  // times one rejected on its distance, and the list is sorted by body, so the classes come in
-  // runs): halves of the list differed by a third in a C3 cast on two threads. The results do
-  // not depend on which thread evaluates a pair (per-pair outputs, gathered in pair order).
-#pragma omp parallel for schedule(dynamic, 2048) reduction(+ : active_count) if (np > kParallelMin && !scatter)
+  // Balance: the cost per pair differs by class and state (a pair in contact costs several times
+  // one rejected on its distance, and the list is sorted by body, so the classes come in runs).
+  // In halves, the two threads' shares of a C3 cast (300k pairs) differed by a third; dynamic
+  // chunks of 2,048 pairs balanced them (C3 cast on 2 threads 668.7 -> 513.9 s with the parallel
+  // broad phase), but cost B1a (10k pairs) 30 %, where round-robin static chunks, about 16 per
+  // thread, cost nothing. The results do not depend on which thread evaluates a pair (per-pair
+  // outputs, gathered in pair order).
+  if (np >= kDynamicPairs) omp_set_schedule(omp_sched_dynamic, 2048);
+  else omp_set_schedule(omp_sched_static, int(std::max<long>(kParallelMin, np / (16 * long(omp_get_max_threads())))));
+#pragma omp parallel for schedule(runtime) reduction(+ : active_count) if (np > kParallelMin && !scatter)
   for (long p = 0; p < np; ++p) {
     const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
     const PairClass cls = P.cls[p];
@@ -457,7 +465,8 @@ void World::gather_forces() {
   // member_sum(s, fk, tk) is false for a member without an active pair.
   auto fibre_sums = [&](auto&& member_sum) {
     const double m_f = fibre_geometry_.mass_kg;
-    // Dynamic: the fibres' contact counts differ (those in the bulk against those still falling).
+    // Dynamic chunks of 32 fibres: the fibres' contact counts differ (those in the bulk against
+    // those still falling); in halves, the two threads' shares of a C3 cast differed by a third.
 #pragma omp parallel for schedule(dynamic, 32) if (nf > kParallelMin)
     for (long fi = 0; fi < nf; ++fi) {
       Vec3 f = m_f * g, t = Vec3::Zero();
