@@ -77,6 +77,8 @@ void World::set_fibre_geometry(const FibreGeometry& g) {
   if (g.member_m.empty() || !(g.mass_kg > 0)) throw std::invalid_argument("fibre geometry: no members or no mass");
   fibre_geometry_ = g;
   has_fibre_geometry_ = true;
+  member_extent_m_ = Vec3::Zero();
+  for (const auto& m : g.member_m) member_extent_m_ = member_extent_m_.cwiseMax(m.cwiseAbs());
 }
 
 uint32_t World::add_fibre(const Vec3& x, const Quat& q, const Vec3& v, const Vec3& L) {
@@ -124,6 +126,7 @@ void World::set_walls(const std::vector<Wall>& walls) {
 void World::invalidate() {
   forces_valid_ = false;
   rebuild_needed_ = true;
+  proxy_pairs_valid_ = false;  // bodies added or moved by hand: query the broad phase again
 }
 
 double World::element_interaction_radius(uint32_t e) const {
@@ -240,6 +243,20 @@ void World::update_fibre_angular_velocity() {
   }
 }
 
+double World::fibre_displacement_bound_m(size_t f, const Vec3& x_ref, const Quat& q_ref) const {
+  // Member k sits at X + R m_k, so it has moved at most |dX| + theta r_max, and also at most
+  // |dX| + sum_axis |(R - R_ref) e_axis| max_k |m_k,axis| (triangle inequality column by column):
+  // a spin about the shaft moves the members by the hook offset times theta, not by L/2 theta
+  // (with resolved spin the old bound alone rebuilt the list almost every other step in B2).
+  const Quat& q = fibres_.orientation[f];
+  const double w = std::min(1.0, std::abs((q_ref.conjugate() * q).w()));
+  const double angle = 2.0 * std::acos(w);
+  const Mat3 dR = q.toRotationMatrix() - q_ref.toRotationMatrix();
+  const Vec3& ext = member_extent_m_;
+  const double by_columns = dR.col(0).norm() * ext.x() + dR.col(1).norm() * ext.y() + dR.col(2).norm() * ext.z();
+  return (fibres_.position_m[f] - x_ref).norm() + std::min(angle * fibre_geometry_.bounding_radius_m, by_columns);
+}
+
 bool World::needs_rebuild() const {
   if (rebuild_needed_) return true;
   // > 0 when some body moved beyond half its own skin (the list may miss a pair); only the sign
@@ -253,22 +270,10 @@ bool World::needs_rebuild() const {
     const double half_skin = 0.5 * element_skin_m_[e];
     excess = std::max(excess, (elements_.position_m[e] - element_ref_m_[e]).squaredNorm() - half_skin * half_skin);
   }
-  const double reach = fibre_geometry_.bounding_radius_m;
-  // Member k sits at X + R m_k, so it has moved at most |dX| + theta r_max, and also at most
-  // |dX| + sum_axis |(R - R_ref) e_axis| max_k |m_k,axis| (triangle inequality column by column):
-  // a spin about the shaft moves the members by the hook offset times theta, not by L/2 theta
-  // (with resolved spin the old bound alone rebuilt the list almost every other step in B2).
-  Vec3 extent = Vec3::Zero();
-  for (const auto& m : fibre_geometry_.member_m) extent = extent.cwiseMax(m.cwiseAbs());
 #pragma omp parallel for reduction(max : excess) schedule(static) if (nf > kParallelMin)
-  for (long f = 0; f < nf; ++f) {
-    const double w = std::min(1.0, std::abs((fibre_ref_q_[f].conjugate() * fibres_.orientation[f]).w()));
-    const double angle = 2.0 * std::acos(w);
-    const Mat3 dR = fibres_.orientation[f].toRotationMatrix() - fibre_ref_q_[f].toRotationMatrix();
-    const double by_columns = dR.col(0).norm() * extent.x() + dR.col(1).norm() * extent.y() + dR.col(2).norm() * extent.z();
-    const double disp = (fibres_.position_m[f] - fibre_ref_m_[f]).norm() + std::min(angle * reach, by_columns);
-    excess = std::max(excess, disp - 0.5 * fibre_skin_m_[f]);
-  }
+  for (long f = 0; f < nf; ++f)
+    excess = std::max(excess,
+                      fibre_displacement_bound_m(size_t(f), fibre_ref_m_[f], fibre_ref_q_[f]) - 0.5 * fibre_skin_m_[f]);
   return excess > 0;
 }
 

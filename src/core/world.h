@@ -44,6 +44,13 @@ struct WorldConfig {
   double skin_max_m = 0.0;
   int skin_lookahead_steps = 25;
   int fibre_chunk_spheres = 16;  // fibre spheres per broad-phase proxy
+  // The broad phase's margin, in skins of each body: its proxy boxes are grown by (1 + k)/2 of
+  // the body's skin instead of 1/2, and the proxy pairs it found are reused by the Verlet
+  // rebuilds that follow, as long as every body's displacement since the query plus half its
+  // new skin stays within that. The Verlet list is the same for any k (its distance test is
+  // exact); k trades a longer proxy list to narrow for fewer tree builds and queries. 0: a
+  // query at every rebuild.
+  double broad_phase_margin_skins = 3.0;
   double dt_safety = 0.3;        // stable limit = safety * (critical step of the stiffest contact)
   // Axial spin of the fibres: integrated (true; needed for torque-free precession tests) or
   // frozen (false; the default for casts: spin about the shaft does not change the fibre
@@ -79,6 +86,8 @@ struct StepStats {
   size_t pairs = 0;          // entries of the Verlet list
   size_t contacts = 0;       // pairs with a non-zero interaction this step
   size_t rebuilds = 0;       // Verlet list rebuilds since start
+  size_t broad_phase_queries = 0;  // of those, the rebuilds that queried the broad phase
+  size_t boundary_spheres = 0;     // spheres of the last list gathered after the pair loop (threads > 1)
 };
 
 class World {
@@ -155,7 +164,13 @@ class World {
   void update_members();
   void update_fibre_angular_velocity();
   bool needs_rebuild() const;
+  // Bound on how far any member of fibre f moved since the pose (x_ref, q_ref).
+  double fibre_displacement_bound_m(size_t f, const Vec3& x_ref, const Quat& q_ref) const;
+  // True when the proxy pairs of the last broad-phase query still hold every pair within the
+  // skins SE, SF of this rebuild (WorldConfig::broad_phase_margin_skins).
+  bool broad_phase_still_valid() const;
   void rebuild();
+  void assign_owners(Pairs& P, int threads) const;
   void compute_forces();
   void evaluate_pairs();
   void gather_forces();
@@ -183,6 +198,14 @@ class World {
   std::vector<Vec3> element_ref_m_, fibre_ref_m_;
   std::vector<Quat> fibre_ref_q_;
   std::vector<double> element_skin_m_, fibre_skin_m_;  // per-body skin of the current list
+  // The last broad-phase query: its proxy pairs, the poses it saw, and per body the reach it
+  // allowed beyond the interaction radius (half skin plus half margin).
+  std::vector<std::pair<uint64_t, uint64_t>> proxy_pairs_;
+  bool proxy_pairs_valid_ = false;
+  std::vector<Vec3> element_query_m_, fibre_query_m_;
+  std::vector<Quat> fibre_query_q_;
+  std::vector<double> element_query_reach_m_, fibre_query_reach_m_;
+  Vec3 member_extent_m_ = Vec3::Zero();  // max_k |m_k| per body axis
   double dt_s_ = 0;
   double time_s_ = 0;
   int64_t step_count_ = 0;

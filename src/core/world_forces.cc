@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/broad_phase.h"
 #include "core/world.h"
@@ -20,9 +21,6 @@ inline bool is_wall(uint32_t id) { return (id & kWallBit) == kWallBit; }
 inline bool is_member(uint32_t id) { return (id & kWallBit) == kFibreBit; }
 inline uint64_t pair_key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
 
-// Pair lists from this length on are evaluated in dynamic chunks (evaluate_pairs).
-constexpr long kDynamicPairs = 65536;
-
 PairClass classify(uint32_t a, uint32_t b) {
   // a < b: an element is always a, a wall always b.
   if (is_wall(b)) return is_member(a) ? PairClass::kClumpWall : PairClass::kBallWall;
@@ -31,6 +29,113 @@ PairClass classify(uint32_t a, uint32_t b) {
 }
 
 }  // namespace
+
+// Step 5 of the rebuild (Pairs::owner_pairs): T slabs of space, cut where the estimated work of
+// the pairs owned so far reaches t/T of the total. A pair's work is counted at its a sphere (its
+// owner): 1 for a listed pair, 4 for one touching at the last step (a contact costs several
+// apart tests). Cuts on a histogram of 4,096 bins: O(pairs), deterministic.
+//
+// The axis: of x, y and z, the one with the fewest boundary spheres plus owner changes along
+// the pair list and along the element arrays. A change of owner between neighbouring entries
+// puts both threads' data in one cache line, which then moves between the cores at every step:
+// on B1b (elements numbered x fastest) slabs along x made two threads 25 % slower than slabs
+// along y or z.
+void World::assign_owners(Pairs& P, int threads) const {
+  P.owner_pairs.clear();
+  P.boundary_elements.clear();
+  P.boundary_members.clear();
+  std::fill(P.gathered_side.begin(), P.gathered_side.end(), uint8_t(0));
+  const size_t np = P.size();
+  if (threads < 2 || long(np) <= kParallelMin) return;
+  const auto& X = elements_.position_m;
+  const auto& XM = fibres_.member_position_m;
+  const size_t ne = X.size(), ns = XM.size();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto* xs : {&X, &XM})
+    for (const Vec3& x : *xs) {
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+  if (!(hi - lo).allFinite()) return;  // check_finite reports the bad state
+  auto sphere = [&](uint32_t id) { return is_member(id) ? ne + (id & ~kFibreBit) : size_t(id); };
+  auto position = [&](size_t i) -> const Vec3& { return i < ne ? X[i] : XM[i - ne]; };
+  std::vector<double> pair_work(np);
+  double total = 0;
+  for (size_t p = 0; p < np; ++p) total += pair_work[p] = P.hist[p].touching ? 4.0 : 1.0;
+  const int T = std::min(threads, 255);
+  constexpr int kBins = 4096;
+  std::vector<uint16_t> sphere_bin(ne + ns);
+  std::vector<double> work(kBins);
+  std::vector<uint8_t> owner_of_bin(kBins), owner_of(ne + ns), boundary(ne + ns), best_owner, best_boundary;
+  size_t best_score = std::numeric_limits<size_t>::max();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double extent_m = hi[axis] - lo[axis];
+    if (!(extent_m > 0)) continue;
+    const double per_m = kBins / extent_m;
+    for (size_t i = 0; i < ne + ns; ++i) {
+      const double u = (position(i)[axis] - lo[axis]) * per_m;  // in [0, kBins]
+      sphere_bin[i] = uint16_t(u < kBins ? int(u) : kBins - 1);
+    }
+    std::fill(work.begin(), work.end(), 0.0);
+    for (size_t p = 0; p < np; ++p) work[sphere_bin[sphere(uint32_t(P.key[p] >> 32))]] += pair_work[p];
+    double cum = 0;
+    int owner = 0;
+    for (int b = 0; b < kBins; ++b) {
+      owner_of_bin[b] = uint8_t(owner);
+      cum += work[b];
+      while (owner + 1 < T && cum >= total * double(owner + 1) / T) ++owner;
+    }
+    for (size_t i = 0; i < ne + ns; ++i) owner_of[i] = owner_of_bin[sphere_bin[i]];
+    std::fill(boundary.begin(), boundary.end(), uint8_t(0));
+    size_t changes = 0;
+    for (size_t p = 0; p < np; ++p) {
+      const size_t sa = sphere(uint32_t(P.key[p] >> 32));
+      if (p > 0 && owner_of[sa] != owner_of[sphere(uint32_t(P.key[p - 1] >> 32))]) ++changes;
+      const uint32_t b = uint32_t(P.key[p]);
+      if (is_wall(b)) continue;
+      const size_t sb = sphere(b);
+      if (owner_of[sa] != owner_of[sb]) boundary[sa] = boundary[sb] = 1;
+    }
+    for (size_t i = 1; i < ne + ns; ++i) changes += owner_of[i] != owner_of[i - 1];
+    const size_t score = changes + size_t(std::count(boundary.begin(), boundary.end(), uint8_t(1)));
+    if (score < best_score) {
+      best_score = score;
+      best_owner.swap(owner_of);
+      best_boundary.swap(boundary);
+      owner_of.resize(ne + ns);
+      boundary.resize(ne + ns);
+    }
+  }
+  if (best_owner.empty()) return;  // all spheres at one point
+  P.owner_pairs.assign(size_t(T), {});
+  for (size_t p = 0; p < np; ++p) {
+    const uint32_t b = uint32_t(P.key[p]);
+    const size_t sa = sphere(uint32_t(P.key[p] >> 32));
+    P.gathered_side[p] = uint8_t(best_boundary[sa] | (!is_wall(b) && best_boundary[sphere(b)] ? 2 : 0));
+    P.owner_pairs[best_owner[sa]].push_back(uint32_t(p));
+  }
+  for (size_t e = 0; e < ne; ++e)
+    if (best_boundary[e]) P.boundary_elements.push_back(uint32_t(e));
+  for (size_t s = 0; s < ns; ++s)
+    if (best_boundary[ne + s]) P.boundary_members.push_back(uint32_t(s));
+}
+
+// A sphere pair within reach now, gap < (s_a + s_b)/2 with this rebuild's skins, was within the
+// grown boxes of the last query if each body moved less than its query reach minus half its new
+// skin: the sphere of radius r + s/2 around the body now lies inside the sphere of radius
+// r + query reach around it then (and so in that box).
+bool World::broad_phase_still_valid() const {
+  const size_t ne = elements_.size(), nf = fibres_.size();
+  if (!proxy_pairs_valid_ || element_query_m_.size() != ne || fibre_query_m_.size() != nf) return false;
+  for (size_t e = 0; e < ne; ++e)
+    if ((elements_.position_m[e] - element_query_m_[e]).norm() + 0.5 * element_skin_m_[e] > element_query_reach_m_[e])
+      return false;
+  for (size_t f = 0; f < nf; ++f)
+    if (fibre_displacement_bound_m(f, fibre_query_m_[f], fibre_query_q_[f]) + 0.5 * fibre_skin_m_[f] >
+        fibre_query_reach_m_[f])
+      return false;
+  return true;
+}
 
 void World::rebuild() {
   const size_t ne = elements_.size(), nf = fibres_.size();
@@ -49,37 +154,58 @@ void World::rebuild() {
   const bool sfrscc = config_.model == ContactModel::kSfrscc;
   const double film_ff = sfrscc ? config_.sfrscc.clump_clump.paste_film_m : 0.0;
   const double film_fw = sfrscc ? config_.sfrscc.clump_wall.paste_film_m : 0.0;
-  // 1. Proxies: one per element, one per chunk of C fibre spheres, AABBs grown by half the skin.
+  // 1. Skins of this list, then the broad phase: proxies, one per element and one per chunk of C
+  // fibre spheres, their AABBs grown by (1 + k)/2 of the body's skin (k: the margin), queried
+  // only when the last query's pairs no longer cover every pair within these skins.
   for (size_t e = 0; e < ne; ++e) {
     SE[e] = adapt(elements_.velocity_m_per_s[e].norm());
-    const double r = element_interaction_radius(uint32_t(e)) + 0.5 * SE[e];
-    const Vec3& x = elements_.position_m[e];
-    broad_phase_->set_aabb(element_proxy_[e], x.array() - r, x.array() + r);
-    element_ref_m_[e] = x;
+    element_ref_m_[e] = elements_.position_m[e];
   }
   for (size_t f = 0; f < nf; ++f) {
     // Fastest member: |V| + |omega| r_max.
     SF[f] = adapt(fibres_.velocity_m_per_s[f].norm() +
                   fibres_.angular_velocity_rad_per_s[f].norm() * fibre_geometry_.bounding_radius_m);
-    // The box must hold every pair the narrow test below lists: two wires interact through
-    // their paste film from a centre distance 2 r_f + film, so each box carries half the film
-    // (without it, a pair with a gap between the half skins and half skins + film was missed
-    // until the next rebuild, and its film force with it).
-    const double pad_m = r_f + 0.5 * SF[f] + 0.5 * film_ff;
-    int handle = fibre_proxy_first_[f];
-    for (size_t c0 = 0; c0 < M; c0 += C, ++handle) {
-      Vec3 lo = fibres_.member_position_m[f * M + c0], hi = lo;
-      for (size_t k = c0; k < std::min(M, c0 + C); ++k) {
-        lo = lo.cwiseMin(fibres_.member_position_m[f * M + k]);
-        hi = hi.cwiseMax(fibres_.member_position_m[f * M + k]);
-      }
-      broad_phase_->set_aabb(handle, lo.array() - pad_m, hi.array() + pad_m);
-    }
     fibre_ref_m_[f] = fibres_.position_m[f];
     fibre_ref_q_[f] = fibres_.orientation[f];
   }
-  std::vector<std::pair<uint64_t, uint64_t>> proxy_pairs;
-  broad_phase_->find_pairs(proxy_pairs);
+  if (!broad_phase_still_valid()) {
+    const double grow = 0.5 * (1.0 + std::max(0.0, config_.broad_phase_margin_skins));
+    element_query_m_.resize(ne);
+    element_query_reach_m_.resize(ne);
+    fibre_query_m_.resize(nf);
+    fibre_query_q_.resize(nf);
+    fibre_query_reach_m_.resize(nf);
+    for (size_t e = 0; e < ne; ++e) {
+      element_query_reach_m_[e] = grow * SE[e];
+      const double r = element_interaction_radius(uint32_t(e)) + element_query_reach_m_[e];
+      const Vec3& x = elements_.position_m[e];
+      broad_phase_->set_aabb(element_proxy_[e], x.array() - r, x.array() + r);
+      element_query_m_[e] = x;
+    }
+    for (size_t f = 0; f < nf; ++f) {
+      // The box must hold every pair the narrow test below lists: two wires interact through
+      // their paste film from a centre distance 2 r_f + film, so each box carries half the film
+      // (without it, a pair with a gap between the half skins and half skins + film was missed
+      // until the next rebuild, and its film force with it).
+      fibre_query_reach_m_[f] = grow * SF[f];
+      const double pad_m = r_f + fibre_query_reach_m_[f] + 0.5 * film_ff;
+      int handle = fibre_proxy_first_[f];
+      for (size_t c0 = 0; c0 < M; c0 += C, ++handle) {
+        Vec3 lo = fibres_.member_position_m[f * M + c0], hi = lo;
+        for (size_t k = c0; k < std::min(M, c0 + C); ++k) {
+          lo = lo.cwiseMin(fibres_.member_position_m[f * M + k]);
+          hi = hi.cwiseMax(fibres_.member_position_m[f * M + k]);
+        }
+        broad_phase_->set_aabb(handle, lo.array() - pad_m, hi.array() + pad_m);
+      }
+      fibre_query_m_[f] = fibres_.position_m[f];
+      fibre_query_q_[f] = fibres_.orientation[f];
+    }
+    broad_phase_->find_pairs(proxy_pairs_);
+    proxy_pairs_valid_ = true;
+    ++stats_.broad_phase_queries;
+  }
+  const auto& proxy_pairs = proxy_pairs_;
 
   // 2. Narrow the proxy pairs to sphere pairs within the skin (thread-local, then sorted).
   const int nthreads = omp_get_max_threads();
@@ -180,8 +306,10 @@ void World::rebuild() {
       else next.element_entry[fill_e[id]++] = uint32_t(p * 2 + side);
     }
   }
-  // The one-thread scatter's member sums are scratch of every step: keep their storage (12 MB
-  // for the C3 cube) instead of allocating it again after each rebuild.
+  assign_owners(next, omp_get_max_threads());
+  stats_.boundary_spheres = next.boundary_elements.size() + next.boundary_members.size();
+  // The member sums are scratch of every step: keep their storage (12 MB for the C3 cube)
+  // instead of allocating it again after each rebuild.
   next.member_force_N.swap(pairs_->member_force_N);
   next.member_torque_N_m.swap(pairs_->member_torque_N_m);
   next.member_touched.swap(pairs_->member_touched);
@@ -198,21 +326,7 @@ void World::evaluate_pairs() {
   const double r_f = fibre_geometry_.sphere_radius_m;
   const auto& E = elements_;
   const auto& F = fibres_;
-  // One thread: add the forces to the bodies in pair order here (Pairs::scattered); the
-  // per-pair outputs and the gather pass (reads scattered over the pair arrays) are skipped.
-  const bool scatter = omp_get_max_threads() == 1;
-  P.scattered = scatter;
-  if (scatter) {
-    const Vec3 g = config_.gravity_m_per_s2;
-    for (size_t e = 0; e < E.size(); ++e) {
-      elements_.force_N[e] = E.mass_kg[e] * g;  // as the gather starts its sums
-      elements_.torque_N_m[e] = Vec3::Zero();
-    }
-    P.member_force_N.resize(F.size() * M);
-    P.member_torque_N_m.resize(F.size() * M);
-    P.member_touched.assign(F.size() * M, 0);
-  }
-  // Adds one side's share to its sphere, with the operations of gather_forces (f = f + F on the
+  // Adds one side's share to its sphere, with the operations of add_row below (f = f + F on the
   // a side, f = f - F on the b side; a member's sums start from zero).
   auto scatter_to = [&](uint32_t id, int side, const Vec3& f_on_a, const Vec3& torque) {
     if (is_wall(id)) return;
@@ -243,198 +357,9 @@ void World::evaluate_pairs() {
   const BinghamHookeStep tangential[kPairClassCount] = {
       {sp.tangential_ball_ball, dt}, {sp.tangential_ball_clump, dt}, {sp.tangential_clump_clump, dt},
       {sp.tangential_ball_wall, dt}, {sp.tangential_clump_wall, dt}};
-  size_t active_count = 0;
-  // Balance: the cost per pair differs by class and state (a pair in contact costs several times
-  // one rejected on its distance, and the list is sorted by body, so the classes come in runs).
-  // In halves, the two threads' shares of a C3 cast (300k pairs) differed by a third; dynamic
-  // chunks of 2,048 pairs balanced them (C3 cast on 2 threads 668.7 -> 513.9 s with the parallel
-  // broad phase), but cost B1a (10k pairs) 30 %, where round-robin static chunks, about 16 per
-  // thread, cost nothing. The results do not depend on which thread evaluates a pair (per-pair
-  // outputs, gathered in pair order).
-  if (np >= kDynamicPairs) omp_set_schedule(omp_sched_dynamic, 2048);
-  else omp_set_schedule(omp_sched_static, int(std::max<long>(kParallelMin, np / (16 * long(omp_get_max_threads())))));
-#pragma omp parallel for schedule(runtime) reduction(+ : active_count) if (np > kParallelMin && !scatter)
-  for (long p = 0; p < np; ++p) {
-    const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
-    const PairClass cls = P.cls[p];
-    ContactHistory& h = P.hist[p];
-    // Positions first: most list entries are apart (the skin), and those need no velocities.
-    auto position = [&](uint32_t id) -> const Vec3& {
-      return is_member(id) ? F.member_position_m[id & ~kFibreBit] : E.position_m[id];
-    };
-    const Vec3& xa = position(a);
-    const bool wall = is_wall(b);
-    const double ra = is_member(a) ? r_f : E.outer_radius_m[a];
-    const double rb = wall ? 0.0 : (is_member(b) ? r_f : E.outer_radius_m[b]);
-    // Centre distance beyond which the pair's law gives no force and no state to keep.
-    double reach;
-    if (hooke) reach = ra + rb;
-    else switch (cls) {
-        case PairClass::kBallBall: reach = E.core_radius_m[a] + E.core_radius_m[b] + P.ball_ball_law[P.law[p]].s_rup_m; break;
-        case PairClass::kBallWall: reach = ra; break;
-        case PairClass::kBallClump: reach = ra + r_f; break;
-        case PairClass::kClumpClump: reach = 2 * r_f + sp.clump_clump.paste_film_m; break;
-        default: reach = r_f + sp.clump_wall.paste_film_m; break;
-      }
-    const Wall* W = wall ? &walls_[b & ~kWallBit] : nullptr;
-    Vec3 wall_normal = Vec3::UnitZ();
-    const double wall_dist = wall ? wall_distance_m(*W, xa, wall_normal) : 0.0;
-    const Vec3 d = wall ? Vec3::Zero() : Vec3(xa - position(b));
-    if (wall ? wall_dist >= reach : d.squaredNorm() >= reach * reach) {
-      // Apart: forget shear, slider and bridge (S >= S_rup breaks it); no force is written,
-      // the gather skips inactive pairs. A pair neither touching nor bridged holds no state
-      // already (the not-touching path below clears it), so most apart pairs write nothing.
-      if (h.touching | h.bridge) h = ContactHistory{};
-      P.active[p] = 0;
-      continue;
-    }
-    // Kinematics of the two spheres: position, centre velocity, angular velocity.
-    Vec3 va, wa, xb = Vec3::Zero(), vb = Vec3::Zero(), wb = Vec3::Zero();
-    auto motion = [&](uint32_t id, const Vec3& x, Vec3& v, Vec3& w) {
-      if (is_member(id)) {
-        const uint32_t f = uint32_t((id & ~kFibreBit) / M);
-        w = F.angular_velocity_rad_per_s[f];
-        v = F.velocity_m_per_s[f] + w.cross(x - F.position_m[f]);
-      } else {
-        v = E.velocity_m_per_s[id];
-        w = E.angular_velocity_rad_per_s[id];
-      }
-    };
-    motion(a, xa, va, wa);
-    Vec3 n;
-    double dist;
-    if (wall) {
-      dist = wall_dist;
-      n = wall_normal;
-      vb = W->velocity_m_per_s;  // a moving wall (the lifted cone) drags what it touches
-    } else {
-      xb = position(b);
-      motion(b, xb, vb, wb);
-      dist = d.norm();
-      n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
-    }
-    const double rate = n.dot(va - vb);  // dS/dt: > 0 when separating
-    double f_n = 0, la = 0, lb = 0;      // normal force (repulsive > 0), lever arms
-    bool touching = false;
-    double mu = sp.mu_outer;
-
-    if (hooke) {
-      // Benchmark law B1/B2 for every class: overlap of the spheres (or sphere and plane).
-      const double overlap = ra + rb - dist;
-      touching = overlap > 0;
-      if (touching) {
-        f_n = linear_hooke_normal_N(hk.k_n_N_per_m, hk.c_n_N_s_per_m[int(cls)], overlap, rate);
-        la = ra - 0.5 * overlap;
-        lb = rb - 0.5 * overlap;
-      }
-    } else {
-      // Table 3: the law of each pair class.
-      switch (cls) {
-        case PairClass::kBallBall: {
-          const SixZoneLaw& law = P.ball_ball_law[P.law[p]];
-          const double core_gap = dist - (E.core_radius_m[a] + E.core_radius_m[b]);
-          touching = core_gap < law.paste_sum_m || (h.bridge && core_gap < law.s_rup_m);
-          f_n = law.force_N(core_gap, rate, h.bridge);
-          mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
-          la = dist * ra / (ra + rb);
-          lb = dist - la;
-          break;
-        }
-        case PairClass::kBallWall: {
-          const double paste_gap = dist - E.outer_radius_m[a], core_gap = dist - E.core_radius_m[a];
-          touching = paste_gap < 0;
-          f_n = kelvin_wall_force_N(sp.ball_wall, sp.ball_ball.k_aggregate_N_per_m, paste_gap, core_gap, rate);
-          mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
-          la = dist;
-          break;
-        }
-        case PairClass::kBallClump: {
-          // Gap to the element's paste surface; the aggregate core is a hard limit.
-          const double overlap = E.outer_radius_m[a] + r_f - dist;
-          const double core_overlap = E.core_radius_m[a] + r_f - dist;
-          touching = overlap > 0;
-          if (touching) {
-            start_bingham_contact(h, overlap, rate, dt);
-            f_n = bingham_normal_force_N(normal_bc, overlap, h.normal_plastic_m);
-            if (core_overlap > 0) f_n += sp.ball_clump.k_hard_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
-          }
-          mu = core_overlap > 0 ? sp.mu_inner : sp.mu_outer;
-          la = dist - r_f;
-          lb = r_f;
-          break;
-        }
-        case PairClass::kClumpClump: {
-          // Paste film between the wires, then steel on steel.
-          const double steel_overlap = 2 * r_f - dist;
-          const double overlap = steel_overlap + sp.clump_clump.paste_film_m;
-          touching = overlap > 0;
-          if (touching) {
-            start_bingham_contact(h, overlap, rate, dt);
-            f_n = bingham_normal_force_N(normal_cc, overlap, h.normal_plastic_m);
-          }
-          if (steel_overlap > 0) f_n += sp.clump_clump.k_hard_N_per_m * steel_overlap - sp.clump_clump.c_n_N_s_per_m * rate;
-          mu = sp.mu_inner;
-          la = lb = 0.5 * dist;
-          break;
-        }
-        case PairClass::kClumpWall: {
-          // Paste film on the formwork, then steel on the formwork.
-          const double steel_overlap = r_f - dist;
-          const double overlap = steel_overlap + sp.clump_wall.paste_film_m;
-          touching = overlap > 0;
-          if (touching) {
-            start_bingham_contact(h, overlap, rate, dt);
-            f_n = bingham_normal_force_N(normal_cw, overlap, h.normal_plastic_m);
-          }
-          if (steel_overlap > 0) f_n += sp.clump_wall.k_hard_N_per_m * steel_overlap - sp.clump_wall.c_n_N_s_per_m * rate;
-          mu = sp.mu_inner;
-          la = dist;
-          break;
-        }
-      }
-    }
-    if (!touching) {
-      // Separated: the contact forgets its shear and slider state (the bridge keeps its own
-      // memory inside the six-zone law).
-      const uint8_t bridge = h.bridge;
-      h = ContactHistory{};
-      h.bridge = bridge;
-      P.active[p] = 0;
-      continue;
-    }
-    // Relative velocity of the contact points (a relative to b), tangential part.
-    const Vec3 v_rel = (va + wa.cross(-la * n)) - (vb + wb.cross(lb * n));
-    const Vec3 v_t = v_rel - n * n.dot(v_rel);
-    const Vec3 f_t = hooke ? linear_hooke_tangential_N(hk.k_t_N_per_m, hk.mu, n, v_t, dt, f_n, h.shear_force_N)
-                           : bingham_hooke_force_N(tangential[int(cls)], n, v_t, f_n, mu, h.shear_force_N);
-    const Vec3 force_on_a = f_n * n + f_t;
-    const Vec3 torque_a = (-la * n).cross(f_t);
-    const Vec3 torque_b = (lb * n).cross(-f_t);
-    if (scatter) {
-      scatter_to(a, 0, force_on_a, torque_a);
-      scatter_to(b, 1, force_on_a, torque_b);
-    } else {
-      P.force_on_a_N[p] = force_on_a;
-      P.torque_a_N_m[p] = torque_a;
-      P.torque_b_N_m[p] = torque_b;
-    }
-    P.active[p] = 1;
-    h.touching = 1;
-    ++active_count;
-  }
-  stats_.pairs = P.size();
-  stats_.contacts = active_count;
-}
-
-void World::gather_forces() {
-  const Pairs& P = *pairs_;
-  auto& E = elements_;
-  auto& F = fibres_;
-  const long ne = long(E.size()), nf = long(F.size());
-  const size_t M = fibre_geometry_.member_m.size();
-  const Vec3 g = config_.gravity_m_per_s2;
-  // Adds the active pairs of one sphere's gather list (CSR row `row`) to f and t, in pair order;
-  // false if none was active. An inactive pair's force arrays are stale (not written while apart).
+  // Adds the active pairs of one sphere's gather list (CSR row `row`) to f and t, in pair order,
+  // with the operations of scatter_to; false if none was active. An inactive pair's outputs are
+  // stale (not written while apart).
   auto add_row = [&](const std::vector<uint32_t>& offset, const std::vector<uint32_t>& entry, size_t row, Vec3& f,
                      Vec3& t) {
     bool any = false;
@@ -452,50 +377,260 @@ void World::gather_forces() {
     }
     return any;
   };
-  if (!P.scattered) {
-#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+  const long ne = long(E.size()), nm = long(F.size() * M);
+  P.member_force_N.resize(size_t(nm));
+  P.member_torque_N_m.resize(size_t(nm));
+  P.member_touched.resize(size_t(nm));
+  const Vec3 g = config_.gravity_m_per_s2;
+  // Owners (Pairs::owner_pairs): list o is evaluated by thread o; a thread with several lists
+  // (fewer threads than owners) takes them in turn. A list's cost is balanced at the rebuild.
+  const bool split = !P.owner_pairs.empty();
+  const int lists = split ? int(P.owner_pairs.size()) : 1;
+  size_t active_count = 0;
+#pragma omp parallel reduction(+ : active_count) if (split)
+  {
+    // Sums start as the gather's: gravity on an element, zero (at first touch) on a member.
+#pragma omp for schedule(static)
     for (long e = 0; e < ne; ++e) {
-      Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
-      add_row(P.element_offset, P.element_entry, size_t(e), f, t);
-      E.force_N[e] = f;
-      E.torque_N_m[e] = t;
+      elements_.force_N[e] = E.mass_kg[e] * g;
+      elements_.torque_N_m[e] = Vec3::Zero();
     }
-  }
-  // Per fibre: the members' sums (force, and torque about the centroid), member by member.
-  // member_sum(s, fk, tk) is false for a member without an active pair.
-  auto fibre_sums = [&](auto&& member_sum) {
-    const double m_f = fibre_geometry_.mass_kg;
-    // Dynamic chunks of 32 fibres: the fibres' contact counts differ (those in the bulk against
-    // those still falling); in halves, the two threads' shares of a C3 cast differed by a third.
-#pragma omp parallel for schedule(dynamic, 32) if (nf > kParallelMin)
-    for (long fi = 0; fi < nf; ++fi) {
-      Vec3 f = m_f * g, t = Vec3::Zero();
-      const Vec3 X = F.position_m[fi];
-      for (size_t k = 0; k < M; ++k) {
-        const size_t s = size_t(fi) * M + k;
-        Vec3 fk, tk;
-        if (!member_sum(s, fk, tk)) continue;
-        f += fk;
-        t += (F.member_position_m[s] - X).cross(fk) + tk;
+#pragma omp for schedule(static)
+    for (long s = 0; s < nm; ++s) P.member_touched[s] = 0;
+    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads()) {
+      const uint32_t* owned = split ? P.owner_pairs[size_t(o)].data() : nullptr;
+      const long n_owned = split ? long(P.owner_pairs[size_t(o)].size()) : np;
+      for (long i = 0; i < n_owned; ++i) {
+        const long p = owned ? long(owned[i]) : i;
+        const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
+        const PairClass cls = P.cls[p];
+        ContactHistory& h = P.hist[p];
+        // Positions first: most list entries are apart (the skin), and those need no velocities.
+        auto position = [&](uint32_t id) -> const Vec3& {
+          return is_member(id) ? F.member_position_m[id & ~kFibreBit] : E.position_m[id];
+        };
+        const Vec3& xa = position(a);
+        const bool wall = is_wall(b);
+        const double ra = is_member(a) ? r_f : E.outer_radius_m[a];
+        const double rb = wall ? 0.0 : (is_member(b) ? r_f : E.outer_radius_m[b]);
+        // Centre distance beyond which the pair's law gives no force and no state to keep.
+        double reach;
+        if (hooke) reach = ra + rb;
+        else switch (cls) {
+            case PairClass::kBallBall:
+              reach = E.core_radius_m[a] + E.core_radius_m[b] + P.ball_ball_law[P.law[p]].s_rup_m;
+              break;
+            case PairClass::kBallWall: reach = ra; break;
+            case PairClass::kBallClump: reach = ra + r_f; break;
+            case PairClass::kClumpClump: reach = 2 * r_f + sp.clump_clump.paste_film_m; break;
+            default: reach = r_f + sp.clump_wall.paste_film_m; break;
+          }
+        const Wall* W = wall ? &walls_[b & ~kWallBit] : nullptr;
+        Vec3 wall_normal = Vec3::UnitZ();
+        const double wall_dist = wall ? wall_distance_m(*W, xa, wall_normal) : 0.0;
+        const Vec3 d = wall ? Vec3::Zero() : Vec3(xa - position(b));
+        if (wall ? wall_dist >= reach : d.squaredNorm() >= reach * reach) {
+          // Apart: forget shear, slider and bridge (S >= S_rup breaks it); no force is written,
+          // the gather skips inactive pairs. A pair neither touching nor bridged holds no state
+          // already (the not-touching path below clears it), so most apart pairs write nothing.
+          // Nor is `active` stored unless it changes: on two threads, stores to the lines that
+          // hold the other thread's pairs too would bounce them between the cores.
+          if (h.touching | h.bridge) h = ContactHistory{};
+          if (P.active[p]) P.active[p] = 0;
+          continue;
+        }
+        // Kinematics of the two spheres: position, centre velocity, angular velocity.
+        Vec3 va, wa, xb = Vec3::Zero(), vb = Vec3::Zero(), wb = Vec3::Zero();
+        auto motion = [&](uint32_t id, const Vec3& x, Vec3& v, Vec3& w) {
+          if (is_member(id)) {
+            const uint32_t f = uint32_t((id & ~kFibreBit) / M);
+            w = F.angular_velocity_rad_per_s[f];
+            v = F.velocity_m_per_s[f] + w.cross(x - F.position_m[f]);
+          } else {
+            v = E.velocity_m_per_s[id];
+            w = E.angular_velocity_rad_per_s[id];
+          }
+        };
+        motion(a, xa, va, wa);
+        Vec3 n;
+        double dist;
+        if (wall) {
+          dist = wall_dist;
+          n = wall_normal;
+          vb = W->velocity_m_per_s;  // a moving wall (the lifted cone) drags what it touches
+        } else {
+          xb = position(b);
+          motion(b, xb, vb, wb);
+          dist = d.norm();
+          n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+        }
+        const double rate = n.dot(va - vb);  // dS/dt: > 0 when separating
+        double f_n = 0, la = 0, lb = 0;      // normal force (repulsive > 0), lever arms
+        bool touching = false;
+        double mu = sp.mu_outer;
+
+        if (hooke) {
+          // Benchmark law B1/B2 for every class: overlap of the spheres (or sphere and plane).
+          const double overlap = ra + rb - dist;
+          touching = overlap > 0;
+          if (touching) {
+            f_n = linear_hooke_normal_N(hk.k_n_N_per_m, hk.c_n_N_s_per_m[int(cls)], overlap, rate);
+            la = ra - 0.5 * overlap;
+            lb = rb - 0.5 * overlap;
+          }
+        } else {
+          // Table 3: the law of each pair class.
+          switch (cls) {
+            case PairClass::kBallBall: {
+              const SixZoneLaw& law = P.ball_ball_law[P.law[p]];
+              const double core_gap = dist - (E.core_radius_m[a] + E.core_radius_m[b]);
+              touching = core_gap < law.paste_sum_m || (h.bridge && core_gap < law.s_rup_m);
+              f_n = law.force_N(core_gap, rate, h.bridge);
+              mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
+              la = dist * ra / (ra + rb);
+              lb = dist - la;
+              break;
+            }
+            case PairClass::kBallWall: {
+              const double paste_gap = dist - E.outer_radius_m[a], core_gap = dist - E.core_radius_m[a];
+              touching = paste_gap < 0;
+              f_n = kelvin_wall_force_N(sp.ball_wall, sp.ball_ball.k_aggregate_N_per_m, paste_gap, core_gap, rate);
+              mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
+              la = dist;
+              break;
+            }
+            case PairClass::kBallClump: {
+              // Gap to the element's paste surface; the aggregate core is a hard limit.
+              const double overlap = E.outer_radius_m[a] + r_f - dist;
+              const double core_overlap = E.core_radius_m[a] + r_f - dist;
+              touching = overlap > 0;
+              if (touching) {
+                start_bingham_contact(h, overlap, rate, dt);
+                f_n = bingham_normal_force_N(normal_bc, overlap, h.normal_plastic_m);
+                if (core_overlap > 0)
+                  f_n += sp.ball_clump.k_hard_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
+              }
+              mu = core_overlap > 0 ? sp.mu_inner : sp.mu_outer;
+              la = dist - r_f;
+              lb = r_f;
+              break;
+            }
+            case PairClass::kClumpClump: {
+              // Paste film between the wires, then steel on steel.
+              const double steel_overlap = 2 * r_f - dist;
+              const double overlap = steel_overlap + sp.clump_clump.paste_film_m;
+              touching = overlap > 0;
+              if (touching) {
+                start_bingham_contact(h, overlap, rate, dt);
+                f_n = bingham_normal_force_N(normal_cc, overlap, h.normal_plastic_m);
+              }
+              if (steel_overlap > 0)
+                f_n += sp.clump_clump.k_hard_N_per_m * steel_overlap - sp.clump_clump.c_n_N_s_per_m * rate;
+              mu = sp.mu_inner;
+              la = lb = 0.5 * dist;
+              break;
+            }
+            case PairClass::kClumpWall: {
+              // Paste film on the formwork, then steel on the formwork.
+              const double steel_overlap = r_f - dist;
+              const double overlap = steel_overlap + sp.clump_wall.paste_film_m;
+              touching = overlap > 0;
+              if (touching) {
+                start_bingham_contact(h, overlap, rate, dt);
+                f_n = bingham_normal_force_N(normal_cw, overlap, h.normal_plastic_m);
+              }
+              if (steel_overlap > 0)
+                f_n += sp.clump_wall.k_hard_N_per_m * steel_overlap - sp.clump_wall.c_n_N_s_per_m * rate;
+              mu = sp.mu_inner;
+              la = dist;
+              break;
+            }
+          }
+        }
+        if (!touching) {
+          // Separated: the contact forgets its shear and slider state (the bridge keeps its own
+          // memory inside the six-zone law).
+          // A pair not touching at the last step holds no shear or slider state already (both
+          // are set only below, with `touching`): no store then.
+          if (h.touching) {
+            const uint8_t bridge = h.bridge;
+            h = ContactHistory{};
+            h.bridge = bridge;
+          }
+          if (P.active[p]) P.active[p] = 0;
+          continue;
+        }
+        // Relative velocity of the contact points (a relative to b), tangential part.
+        const Vec3 v_rel = (va + wa.cross(-la * n)) - (vb + wb.cross(lb * n));
+        const Vec3 v_t = v_rel - n * n.dot(v_rel);
+        const Vec3 f_t = hooke ? linear_hooke_tangential_N(hk.k_t_N_per_m, hk.mu, n, v_t, dt, f_n, h.shear_force_N)
+                               : bingham_hooke_force_N(tangential[int(cls)], n, v_t, f_n, mu, h.shear_force_N);
+        const Vec3 force_on_a = f_n * n + f_t;
+        const Vec3 torque_a = (-la * n).cross(f_t);
+        const Vec3 torque_b = (lb * n).cross(-f_t);
+        // A boundary sphere's side goes through the per-pair outputs; the others' straight in.
+        const uint8_t gathered = P.gathered_side[p];
+        if (gathered) {
+          P.force_on_a_N[p] = force_on_a;
+          P.torque_a_N_m[p] = torque_a;
+          P.torque_b_N_m[p] = torque_b;
+        }
+        if (!(gathered & 1)) scatter_to(a, 0, force_on_a, torque_a);
+        if (!(gathered & 2)) scatter_to(b, 1, force_on_a, torque_b);
+        if (!P.active[p]) P.active[p] = 1;
+        h.touching = 1;
+        ++active_count;
       }
-      F.force_N[fi] = f;
-      F.torque_N_m[fi] = t;
     }
-  };
-  if (P.scattered) {
-    fibre_sums([&](size_t s, Vec3& fk, Vec3& tk) {
-      if (!P.member_touched[s]) return false;
-      fk = P.member_force_N[s];
-      tk = P.member_torque_N_m[s];
-      return true;
-    });
-    return;
+    if (split) {
+      // The boundary spheres, once every pair is evaluated: their rows in pair order.
+#pragma omp barrier
+#pragma omp for schedule(static) nowait
+      for (size_t i = 0; i < P.boundary_elements.size(); ++i) {
+        const uint32_t e = P.boundary_elements[i];
+        Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
+        add_row(P.element_offset, P.element_entry, e, f, t);
+        elements_.force_N[e] = f;
+        elements_.torque_N_m[e] = t;
+      }
+#pragma omp for schedule(static)
+      for (size_t i = 0; i < P.boundary_members.size(); ++i) {
+        const uint32_t s = P.boundary_members[i];
+        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+        P.member_touched[s] = add_row(P.member_offset, P.member_entry, s, f, t);
+        P.member_force_N[s] = f;
+        P.member_torque_N_m[s] = t;
+      }
+    }
   }
-  fibre_sums([&](size_t s, Vec3& fk, Vec3& tk) {
-    fk.setZero();
-    tk.setZero();
-    return add_row(P.member_offset, P.member_entry, s, fk, tk);
-  });
+  stats_.pairs = P.size();
+  stats_.contacts = active_count;
+}
+
+void World::gather_forces() {
+  const Pairs& P = *pairs_;
+  auto& F = fibres_;
+  const long nf = long(F.size());
+  const size_t M = fibre_geometry_.member_m.size();
+  const Vec3 g = config_.gravity_m_per_s2;
+  const double m_f = fibre_geometry_.mass_kg;
+  // Per fibre: the members' sums (force, and torque about the centroid), member by member.
+  // Dynamic chunks of 32 fibres: the fibres' contact counts differ (those in the bulk against
+  // those still falling); in halves, the two threads' shares of a C3 cast differed by a third.
+#pragma omp parallel for schedule(dynamic, 32) if (nf > kParallelMin)
+  for (long fi = 0; fi < nf; ++fi) {
+    Vec3 f = m_f * g, t = Vec3::Zero();
+    const Vec3 X = F.position_m[fi];
+    for (size_t k = 0; k < M; ++k) {
+      const size_t s = size_t(fi) * M + k;
+      if (!P.member_touched[s]) continue;
+      const Vec3& fk = P.member_force_N[s];
+      f += fk;
+      t += (F.member_position_m[s] - X).cross(fk) + P.member_torque_N_m[s];
+    }
+    F.force_N[fi] = f;
+    F.torque_N_m[fi] = t;
+  }
 }
 
 size_t World::contacts_of_class(PairClass c) const {

@@ -18,16 +18,25 @@ struct World::Pairs {
   std::vector<ContactHistory> hist;
   std::vector<uint32_t> law;       // ball–ball: index into ball_ball_law
   std::vector<SixZoneLaw> ball_ball_law;
-  // Outputs of the last evaluation (written by one thread per pair, gathered per body).
+  // Per-pair outputs of the last evaluation, written only for pairs with a side in gathered_side
+  // (below) and read by the gather of that side's sphere.
   std::vector<Vec3> force_on_a_N, torque_a_N_m, torque_b_N_m;
   std::vector<uint8_t> active;
   // Gather lists (CSR): entries are pair*2 + side (0: the pair's a, 1: its b).
   std::vector<uint32_t> element_offset, element_entry, member_offset, member_entry;
-  // One thread: evaluate_pairs adds each pair's force to its bodies as it goes (in pair order,
-  // the order of the gather lists, so the sums are bit-identical to the gather's) instead of
-  // writing the per-pair outputs; fibre members collect theirs here, and a member's sum is valid
-  // only where member_touched is set (zeroed at its first pair of the step).
-  bool scattered = false;
+  // Owners (World::rebuild, step 5). With T > 1 threads each sphere (element, fibre member) is
+  // owned by one of T slabs of space, and owner_pairs[o] lists, in pair order, the pairs whose a
+  // is owned by o; thread o evaluates them and adds each force straight to the spheres it owns.
+  // A sphere with a partner of another owner is a boundary sphere: its pairs write the per-pair
+  // outputs instead (gathered_side bit 0: the a side, bit 1: the b side), and its sums are
+  // gathered from its CSR row after the loop. Either way every sphere sums its pairs in pair
+  // order, so the result does not depend on the thread count. One thread: no owners, no
+  // boundary, every force added in the pair loop.
+  std::vector<std::vector<uint32_t>> owner_pairs;
+  std::vector<uint8_t> gathered_side;
+  std::vector<uint32_t> boundary_elements, boundary_members;
+  // Fibre members' sums for the fibre sums (gather_forces); valid only where member_touched is
+  // set (zeroed at the member's first pair of the step).
   std::vector<Vec3> member_force_N, member_torque_N_m;
   std::vector<uint8_t> member_touched;
 
@@ -41,6 +50,7 @@ struct World::Pairs {
     torque_a_N_m.resize(n);
     torque_b_N_m.resize(n);
     active.resize(n);
+    gathered_side.resize(n);
   }
 };
 

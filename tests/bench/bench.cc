@@ -75,6 +75,7 @@ struct Options {
   // Verlet skin: the case's own fixed skin unless given (WorldConfig::skin_m / skin_max_m:
   // skin_max_mm > skin_mm gives per-body skins from each body's speed).
   double skin_mm = -1, skin_max_mm = -1;
+  double margin_skins = -1;  // WorldConfig::broad_phase_margin_skins unless given
 };
 
 double parse_double(const std::string& flag, const char* text, double min_value);
@@ -83,6 +84,7 @@ double parse_double(const std::string& flag, const char* text, double min_value)
 void apply_skin(const Options& o, WorldConfig& cfg) {
   if (o.skin_mm > 0) cfg.skin_m = 1e-3 * o.skin_mm;
   if (o.skin_max_mm > 0) cfg.skin_max_m = 1e-3 * o.skin_max_mm;
+  if (o.margin_skins >= 0) cfg.broad_phase_margin_skins = o.margin_skins;
 }
 std::string skin_note(const WorldConfig& cfg) {
   std::ostringstream s;
@@ -113,6 +115,7 @@ struct Result {
   double cpu_s = 0;            // process CPU time of the loop (all threads): robust against a busy machine
   double mean_contacts = 0;    // mean of stats().contacts over the samples
   size_t rebuilds = 0;         // Verlet rebuilds during the loop
+  size_t queries = 0;          // of those, with a broad-phase query
   double ke_J = 0;             // World::kinetic_energy_J (translation + rotation)
   double ke_trans_J = 0;       // sum 1/2 m v^2 over all spheres (what LIGGGHTS' thermo "ke" prints)
   double mean_z_m = 0;         // mean height of the elements (the large spheres)
@@ -125,7 +128,8 @@ struct Result {
   std::cerr << "sfrscc_bench: " << why << "\n"
             << "usage: sfrscc_bench --case b1a|b1b|b2|settling|c1fibres|all[,...] [--threads N] [--steps N]\n"
             << "                    [--data-dir DIR] [--csv] [--sample-every N] [--thermo N]\n"
-            << "                    [--skin MM] [--skin-max MM]   (Verlet skin; per body up to --skin-max)\n";
+            << "                    [--skin MM] [--skin-max MM]   (Verlet skin; per body up to --skin-max)\n"
+            << "                    [--broad-phase-margin K]      (in skins; WorldConfig::broad_phase_margin_skins)\n";
   std::exit(2);
 }
 
@@ -168,6 +172,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--thermo") o.thermo_every = parse_long(a, value(), 1);
     else if (a == "--skin") o.skin_mm = parse_double(a, value(), 0.0);
     else if (a == "--skin-max") o.skin_max_mm = parse_double(a, value(), 0.0);
+    else if (a == "--broad-phase-margin") {
+      const char* text = value();
+      o.margin_skins = std::strtod(text, nullptr);
+      if (!(o.margin_skins >= 0)) usage(a + " wants a number >= 0, got '" + text + "'");
+    }
     else if (a == "--help" || a == "-h") usage("help");
     else usage("unknown option '" + a + "'");
   }
@@ -432,7 +441,7 @@ Result run(Case& k, const Options& o) {
   // threads steal the core a descheduled partner needs): record it with every result.
   const char* policy = std::getenv("OMP_WAIT_POLICY");
   r.wait_policy = policy && *policy ? policy : "default";
-  const size_t rebuilds0 = w.stats().rebuilds;
+  const size_t rebuilds0 = w.stats().rebuilds, queries0 = w.stats().broad_phase_queries;
   double contact_sum = 0;
   long samples = 0;
   using Clock = std::chrono::steady_clock;
@@ -465,6 +474,7 @@ Result run(Case& k, const Options& o) {
   r.cpu_s = process_cpu_s() - cpu_start_s - excluded_cpu_s;
   r.mean_contacts = samples ? contact_sum / double(samples) : 0.0;
   r.rebuilds = w.stats().rebuilds - rebuilds0;
+  r.queries = w.stats().broad_phase_queries - queries0;
   r.ke_J = w.kinetic_energy_J();
   r.ke_trans_J = translational_ke_J(w, k.member_mass_kg);
   r.mean_z_m = mean_element_height_m(w);
@@ -477,14 +487,14 @@ Result run(Case& k, const Options& o) {
 void print_csv_header() {
   std::printf(
       "case,threads,steps,elements,fibres,spheres,dt_s,wall_s,cpu_s,steps_per_s,particle_steps_per_s,contact_steps_per_s,"
-      "mean_contacts,rebuilds,ke_J,ke_trans_J,mean_z_m,final_pair_contacts,final_wall_contacts,load1,wait_policy\n");
+      "mean_contacts,rebuilds,broad_phase_queries,ke_J,ke_trans_J,mean_z_m,final_pair_contacts,final_wall_contacts,load1,wait_policy\n");
 }
 
 void print_csv(const Result& r) {
   const double sps = double(r.steps) / r.wall_s;
-  std::printf("%s,%d,%ld,%zu,%zu,%zu,%.6g,%.4f,%.4f,%.2f,%.6g,%.6g,%.1f,%zu,%.9e,%.9e,%.9f,%zu,%zu,%.2f,%s\n", r.name.c_str(),
+  std::printf("%s,%d,%ld,%zu,%zu,%zu,%.6g,%.4f,%.4f,%.2f,%.6g,%.6g,%.1f,%zu,%zu,%.9e,%.9e,%.9f,%zu,%zu,%.2f,%s\n", r.name.c_str(),
               r.threads, r.steps, r.elements, r.fibres, r.spheres, r.dt_s, r.wall_s, r.cpu_s, sps, sps * double(r.spheres),
-              sps * r.mean_contacts, r.mean_contacts, r.rebuilds, r.ke_J, r.ke_trans_J, r.mean_z_m,
+              sps * r.mean_contacts, r.mean_contacts, r.rebuilds, r.queries, r.ke_J, r.ke_trans_J, r.mean_z_m,
               r.final_pair_contacts, r.final_wall_contacts, r.load1, r.wait_policy.c_str());
 }
 
@@ -492,10 +502,10 @@ void print_human(const Result& r) {
   const double sps = double(r.steps) / r.wall_s;
   std::printf(
       "%-9s threads %d  steps %ld  spheres %zu  wall %.3f s (cpu %.3f s)  %.1f steps/s  %.4g particle-steps/s  %.4g contact-steps/s "
-      "(mean contacts %.1f)  rebuilds %zu  KE %.6e J (translational %.6e J)  mean z %.6f m  final contacts %zu pair + "
+      "(mean contacts %.1f)  rebuilds %zu (%zu queries)  KE %.6e J (translational %.6e J)  mean z %.6f m  final contacts %zu pair + "
       "%zu wall  load %.2f  OMP_WAIT_POLICY %s\n",
       r.name.c_str(), r.threads, r.steps, r.spheres, r.wall_s, r.cpu_s, sps, sps * double(r.spheres),
-      sps * r.mean_contacts, r.mean_contacts, r.rebuilds, r.ke_J, r.ke_trans_J, r.mean_z_m, r.final_pair_contacts,
+      sps * r.mean_contacts, r.mean_contacts, r.rebuilds, r.queries, r.ke_J, r.ke_trans_J, r.mean_z_m, r.final_pair_contacts,
       r.final_wall_contacts, r.load1, r.wait_policy.c_str());
 }
 

@@ -79,11 +79,12 @@ struct DropRun {
   std::vector<Quat> fibre_q;
   StepStats stats;
   size_t max_pairs = 0;
+  size_t max_boundary = 0;  // StepStats::boundary_spheres
 };
 
 // Elements and hooked fibres dropped from a column into an open mould: a fast stream (up to
 // ~1.5 m/s at the floor) and bodies at rest on the floor, the case the per-body skin is for.
-DropRun drop(double skin_min_m, double skin_max_m) {
+DropRun drop(double skin_min_m, double skin_max_m, double margin_skins = WorldConfig{}.broad_phase_margin_skins) {
   MixDesign mix;
   ElementGradation g = ElementGradation::from_mix(mix, 2.5e-3);
   g.fractions.erase(g.fractions.begin());  // sand-sized elements only
@@ -95,6 +96,7 @@ DropRun drop(double skin_min_m, double skin_max_m) {
   WorldConfig cfg;
   cfg.skin_m = skin_min_m;
   cfg.skin_max_m = skin_max_m;
+  cfg.broad_phase_margin_skins = margin_skins;
   World w(cfg);
   w.set_walls(open_box_walls(Vec3::Constant(mould_m)));
   const Vec3 v0(0, 0, -1.0);  // poured: the stream leaves the inlet at 1 m/s
@@ -110,6 +112,7 @@ DropRun drop(double skin_min_m, double skin_max_m) {
   for (int i = 0; i < 40; ++i) {
     w.step(25);
     r.max_pairs = std::max(r.max_pairs, w.stats().pairs);
+    r.max_boundary = std::max(r.max_boundary, w.stats().boundary_spheres);
   }
   r.element_x = w.elements().position_m;
   r.fibre_x = w.fibres().position_m;
@@ -137,23 +140,51 @@ TEST(PairList, TrajectoriesDoNotDependOnTheSkin) {
   EXPECT_LT(adaptive.max_pairs, thick.max_pairs);
 }
 
-// One thread adds each pair's force to its bodies during the pair loop; more threads write per-pair
-// forces and gather them per body afterwards. Both sum in pair order: the trajectories of
-// elements and hooked fibres are bit-identical.
-TEST(PairList, OneThreadScatterMatchesTheGather) {
+void expect_same_trajectories(const DropRun& ref, const DropRun& r) {
+  ASSERT_EQ(ref.element_x.size(), r.element_x.size());
+  for (size_t i = 0; i < ref.element_x.size(); ++i) ASSERT_EQ(ref.element_x[i], r.element_x[i]) << "element " << i;
+  ASSERT_FALSE(ref.fibre_x.empty());
+  for (size_t f = 0; f < ref.fibre_x.size(); ++f) {
+    ASSERT_EQ(ref.fibre_x[f], r.fibre_x[f]) << "fibre " << f;
+    ASSERT_EQ(ref.fibre_q[f].coeffs(), r.fibre_q[f].coeffs()) << "fibre " << f;
+  }
+}
+
+// One thread adds each pair's force to its spheres in the pair loop. More threads split space
+// into slabs: each thread adds the forces of its own slab's spheres, and the spheres with a
+// partner in another slab are summed from their rows after the loop. Every sphere sums its
+// pairs in pair order either way: the trajectories of elements and hooked fibres are
+// bit-identical for 1, 2 and 3 threads, and the boundary path did run.
+TEST(PairList, TrajectoriesDoNotDependOnTheThreadCount) {
   omp_set_num_threads(1);
   const DropRun one = drop(0.5e-3, 0.0);
   omp_set_num_threads(2);
   const DropRun two = drop(0.5e-3, 0.0);
+  omp_set_num_threads(3);
+  const DropRun three = drop(0.5e-3, 0.0);
   omp_set_num_threads(omp_get_num_procs());
   ASSERT_GT(one.stats.contacts, 10u);
-  ASSERT_EQ(one.element_x.size(), two.element_x.size());
-  for (size_t i = 0; i < one.element_x.size(); ++i) ASSERT_EQ(one.element_x[i], two.element_x[i]) << "element " << i;
-  ASSERT_FALSE(one.fibre_x.empty());
-  for (size_t f = 0; f < one.fibre_x.size(); ++f) {
-    ASSERT_EQ(one.fibre_x[f], two.fibre_x[f]) << "fibre " << f;
-    ASSERT_EQ(one.fibre_q[f].coeffs(), two.fibre_q[f].coeffs()) << "fibre " << f;
-  }
+  EXPECT_EQ(one.max_boundary, 0u);
+  EXPECT_GT(two.max_boundary, 0u);
+  EXPECT_GT(three.max_boundary, two.max_boundary / 2);
+  expect_same_trajectories(one, two);
+  expect_same_trajectories(one, three);
+}
+
+// The broad phase's margin changes how often its tree is queried, never the Verlet list (its
+// distance test is exact): the trajectories are bit-identical with no margin (a query at every
+// rebuild) and with wide ones, which query less often.
+TEST(PairList, TrajectoriesDoNotDependOnTheBroadPhaseMargin) {
+  const DropRun none = drop(0.1e-3, 5e-3, 0.0);
+  const DropRun some = drop(0.1e-3, 5e-3, 3.0);
+  const DropRun wide = drop(0.1e-3, 5e-3, 8.0);
+  ASSERT_GT(none.stats.contacts, 10u);
+  EXPECT_EQ(none.stats.broad_phase_queries, none.stats.rebuilds);
+  EXPECT_LT(some.stats.broad_phase_queries, none.stats.rebuilds * 2 / 3);
+  EXPECT_LT(wide.stats.broad_phase_queries, some.stats.broad_phase_queries);
+  EXPECT_EQ(some.stats.rebuilds, none.stats.rebuilds);
+  expect_same_trajectories(none, some);
+  expect_same_trajectories(none, wide);
 }
 
 // Two straight wires side by side, closing on each other: they interact through their paste film
