@@ -280,12 +280,11 @@ bool World::needs_rebuild() const {
 void World::kick(double h) {
   const long ne = long(elements_.size()), nf = long(fibres_.size());
   auto& E = elements_;
-#pragma omp parallel for schedule(static) if (ne > kParallelMin)
-  for (long e = 0; e < ne; ++e) {
-    if (E.fixed[e]) continue;
+  pairs_->for_each_element(ne, [&](long e) {
+    if (E.fixed[e]) return;
     E.velocity_m_per_s[e] += h / E.mass_kg[e] * E.force_N[e];
     E.angular_velocity_rad_per_s[e] += h / E.inertia_kg_m2[e] * E.torque_N_m[e];
-  }
+  });
   const double m_f = fibre_geometry_.mass_kg;
   auto& F = fibres_;
   const bool spin = config_.resolve_fibre_spin;
@@ -305,9 +304,9 @@ void World::kick(double h) {
 void World::drift(double h) {
   const long ne = long(elements_.size()), nf = long(fibres_.size());
   auto& E = elements_;
-#pragma omp parallel for schedule(static) if (ne > kParallelMin)
-  for (long e = 0; e < ne; ++e)
+  pairs_->for_each_element(ne, [&](long e) {
     if (!E.fixed[e]) E.position_m[e] += h * E.velocity_m_per_s[e];
+  });
   auto& F = fibres_;
   const Vec3 I = fibre_geometry_.principal_inertia_kg_m2;
   const bool spin = config_.resolve_fibre_spin;

@@ -42,6 +42,7 @@ PairClass classify(uint32_t a, uint32_t b) {
 // along y or z.
 void World::assign_owners(Pairs& P, int threads) const {
   P.owner_pairs.clear();
+  P.owner_elements.clear();
   P.boundary_elements.clear();
   P.boundary_members.clear();
   std::fill(P.gathered_side.begin(), P.gathered_side.end(), uint8_t(0));
@@ -114,8 +115,11 @@ void World::assign_owners(Pairs& P, int threads) const {
     P.gathered_side[p] = uint8_t(best_boundary[sa] | (!is_wall(b) && best_boundary[sphere(b)] ? 2 : 0));
     P.owner_pairs[best_owner[sa]].push_back(uint32_t(p));
   }
-  for (size_t e = 0; e < ne; ++e)
+  P.owner_elements.assign(size_t(T), {});
+  for (size_t e = 0; e < ne; ++e) {
+    P.owner_elements[best_owner[e]].push_back(uint32_t(e));
     if (best_boundary[e]) P.boundary_elements.push_back(uint32_t(e));
+  }
   for (size_t s = 0; s < ns; ++s)
     if (best_boundary[ne + s]) P.boundary_members.push_back(uint32_t(s));
 }
@@ -245,21 +249,55 @@ void World::rebuild() {
       }
     }
   }
-  std::vector<uint64_t> keys;
-  size_t total = 0;
-  for (const auto& l : local) total += l.size();
-  keys.reserve(total + ne + nf * 4);
-  for (const auto& l : local) keys.insert(keys.end(), l.begin(), l.end());
-  // Walls (planes, the slump cone): a direct distance test per sphere (no proxies needed).
-  for (uint32_t w = 0; w < walls_.size(); ++w) {
-    const Wall& wall = walls_[w];
-    for (size_t e = 0; e < ne; ++e)
-      if (wall_distance_m(wall, X[e]) - elements_.outer_radius_m[e] < SE[e])
-        keys.push_back(pair_key(uint32_t(e), kWallBit | w));
-    for (size_t s = 0; s < nf * M; ++s)
-      if (wall_distance_m(wall, XM[s]) - r_f - film_fw < SF[s / M]) keys.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+  // Walls (planes, the slump cone): a direct distance test per sphere (no proxies needed), on
+  // the threads too (a C3 cast has 255k fibre spheres against five walls).
+  std::vector<std::vector<uint64_t>> wall_local(nthreads);
+  const long nms = long(nf * M);
+#pragma omp parallel if (long(ne) + nms > kParallelMin)
+  {
+    auto& out = wall_local[omp_get_thread_num()];
+    for (uint32_t w = 0; w < walls_.size(); ++w) {
+      const Wall& wall = walls_[w];
+#pragma omp for schedule(static) nowait
+      for (long e = 0; e < long(ne); ++e)
+        if (wall_distance_m(wall, X[e]) - elements_.outer_radius_m[e] < SE[e])
+          out.push_back(pair_key(uint32_t(e), kWallBit | w));
+#pragma omp for schedule(static) nowait
+      for (long s = 0; s < nms; ++s)
+        if (wall_distance_m(wall, XM[s]) - r_f - film_fw < SF[size_t(s) / M])
+          out.push_back(pair_key(kFibreBit | uint32_t(s), kWallBit | w));
+    }
   }
-  std::sort(keys.begin(), keys.end());
+  // The sorted union of the lists: each sorted on a thread, then merged pairwise (no pair is in
+  // two lists, so this is the order std::sort of the concatenation would give).
+  std::vector<uint64_t> keys, merged;
+  std::vector<size_t> cut{0};
+  for (const auto* lists : {&local, &wall_local})
+    for (const auto& l : *lists) {
+      keys.insert(keys.end(), l.begin(), l.end());
+      cut.push_back(keys.size());
+    }
+  const long segments = long(cut.size()) - 1;
+#pragma omp parallel for schedule(dynamic, 1) if (keys.size() > size_t(kParallelMin))
+  for (long i = 0; i < segments; ++i) std::sort(keys.begin() + long(cut[i]), keys.begin() + long(cut[i + 1]));
+  merged.resize(keys.size());
+  while (cut.size() > 2) {
+    std::vector<size_t> next_cut{0};
+    const long pairs_of_segments = (long(cut.size()) - 1) / 2;  // a last odd segment is copied
+#pragma omp parallel for schedule(dynamic, 1) if (keys.size() > size_t(kParallelMin))
+    for (long i = 0; i < long(cut.size()) - 1; i += 2) {
+      const auto k = keys.begin();
+      if (size_t(i) + 2 < cut.size())
+        std::merge(k + long(cut[i]), k + long(cut[i + 1]), k + long(cut[i + 1]), k + long(cut[i + 2]),
+                   merged.begin() + long(cut[i]));
+      else
+        std::copy(k + long(cut[i]), k + long(cut[i + 1]), merged.begin() + long(cut[i]));
+    }
+    for (long i = 0; i < pairs_of_segments; ++i) next_cut.push_back(cut[size_t(2 * i + 2)]);
+    if (cut.size() % 2 == 0) next_cut.push_back(cut.back());
+    cut.swap(next_cut);
+    keys.swap(merged);
+  }
 
   // 3. Carry the contact histories over (both lists sorted: one merge pass).
   Pairs next;

@@ -1,6 +1,8 @@
 // Internal: the Verlet pair list of World (structure of arrays, sorted by key).
 #pragma once
 
+#include <omp.h>
+
 #include <vector>
 
 #include "core/contact_laws.h"
@@ -35,12 +37,30 @@ struct World::Pairs {
   std::vector<std::vector<uint32_t>> owner_pairs;
   std::vector<uint8_t> gathered_side;
   std::vector<uint32_t> boundary_elements, boundary_members;
+  // The elements of each owner, ascending: the kick and the drift move each element on the
+  // thread that evaluates its pairs, so that its data stay in that core's cache.
+  std::vector<std::vector<uint32_t>> owner_elements;
   // Fibre members' sums for the fibre sums (gather_forces); valid only where member_touched is
   // set (zeroed at the member's first pair of the step).
   std::vector<Vec3> member_force_N, member_torque_N_m;
   std::vector<uint8_t> member_touched;
 
   size_t size() const { return key.size(); }
+
+  // body(e) for every element, on the owners' threads when there are owners (any order: the
+  // calls are independent), else in static halves.
+  template <class Body>
+  void for_each_element(long ne, Body&& body) const {
+    if (owner_elements.empty()) {
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+      for (long e = 0; e < ne; ++e) body(e);
+      return;
+    }
+    const int lists = int(owner_elements.size());
+#pragma omp parallel
+    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads())
+      for (const uint32_t e : owner_elements[size_t(o)]) body(long(e));
+  }
   void resize(size_t n) {
     key.resize(n);
     cls.resize(n);
