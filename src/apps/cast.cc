@@ -57,6 +57,11 @@ core::WorldConfig world_config_from(const io::Scenario& s, const core::ElementSe
   // body's speed (WorldConfig::skin_m), 0.3 mm for the slow bulk up to 5 mm for the stream.
   cfg.skin_m = 0.3e-3;
   cfg.skin_max_m = 5.0e-3;
+  // No broad-phase margin: while pouring, every element the inlet adds calls for a new query,
+  // and afterwards the margin did not pay either (C3, one thread, 60 s from the same states:
+  // 13,532 steps with and without it while filling, 2,942 while flowing, 1-1.5 % more wall
+  // with it).
+  cfg.broad_phase_margin_skins = 0.0;
   const auto& c = s.contact;
   if (c.model == io::ContactModel::kLinearHooke) {
     cfg.model = core::ContactModel::kLinearHooke;

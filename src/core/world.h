@@ -44,12 +44,12 @@ struct WorldConfig {
   double skin_max_m = 0.0;
   int skin_lookahead_steps = 25;
   int fibre_chunk_spheres = 16;  // fibre spheres per broad-phase proxy
-  // The broad phase's margin, in skins of each body: its proxy boxes are grown by (1 + k)/2 of
-  // the body's skin instead of 1/2, and the proxy pairs it found are reused by the Verlet
+  // The broad phase's margin, in minimum skins: its proxy boxes are grown by half of
+  // k * skin_m beyond half the body's own skin, and the proxy pairs it found serve the Verlet
   // rebuilds that follow, as long as every body's displacement since the query plus half its
   // new skin stays within that. The Verlet list is the same for any k (its distance test is
-  // exact); k trades a longer proxy list to narrow for fewer tree builds and queries. 0: a
-  // query at every rebuild.
+  // exact); k trades a longer proxy list to narrow for fewer tree builds and queries (B1b: 335
+  // rebuilds, 103 queries). 0: a query at every rebuild. Adding a body calls for a new query.
   double broad_phase_margin_skins = 3.0;
   double dt_safety = 0.3;        // stable limit = safety * (critical step of the stiffest contact)
   // Axial spin of the fibres: integrated (true; needed for torque-free precession tests) or

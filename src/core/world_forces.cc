@@ -159,8 +159,8 @@ void World::rebuild() {
   const double film_ff = sfrscc ? config_.sfrscc.clump_clump.paste_film_m : 0.0;
   const double film_fw = sfrscc ? config_.sfrscc.clump_wall.paste_film_m : 0.0;
   // 1. Skins of this list, then the broad phase: proxies, one per element and one per chunk of C
-  // fibre spheres, their AABBs grown by (1 + k)/2 of the body's skin (k: the margin), queried
-  // only when the last query's pairs no longer cover every pair within these skins.
+  // fibre spheres, their AABBs grown by half the body's skin plus half the margin k * skin_m,
+  // queried only when the last query's pairs no longer cover every pair within these skins.
   for (size_t e = 0; e < ne; ++e) {
     SE[e] = adapt(elements_.velocity_m_per_s[e].norm());
     element_ref_m_[e] = elements_.position_m[e];
@@ -173,14 +173,14 @@ void World::rebuild() {
     fibre_ref_q_[f] = fibres_.orientation[f];
   }
   if (!broad_phase_still_valid()) {
-    const double grow = 0.5 * (1.0 + std::max(0.0, config_.broad_phase_margin_skins));
+    const double margin_m = 0.5 * std::max(0.0, config_.broad_phase_margin_skins) * s_min;
     element_query_m_.resize(ne);
     element_query_reach_m_.resize(ne);
     fibre_query_m_.resize(nf);
     fibre_query_q_.resize(nf);
     fibre_query_reach_m_.resize(nf);
     for (size_t e = 0; e < ne; ++e) {
-      element_query_reach_m_[e] = grow * SE[e];
+      element_query_reach_m_[e] = 0.5 * SE[e] + margin_m;
       const double r = element_interaction_radius(uint32_t(e)) + element_query_reach_m_[e];
       const Vec3& x = elements_.position_m[e];
       broad_phase_->set_aabb(element_proxy_[e], x.array() - r, x.array() + r);
@@ -191,7 +191,7 @@ void World::rebuild() {
       // their paste film from a centre distance 2 r_f + film, so each box carries half the film
       // (without it, a pair with a gap between the half skins and half skins + film was missed
       // until the next rebuild, and its film force with it).
-      fibre_query_reach_m_[f] = grow * SF[f];
+      fibre_query_reach_m_[f] = 0.5 * SF[f] + margin_m;
       const double pad_m = r_f + fibre_query_reach_m_[f] + 0.5 * film_ff;
       int handle = fibre_proxy_first_[f];
       for (size_t c0 = 0; c0 < M; c0 += C, ++handle) {
