@@ -170,7 +170,7 @@ class World {
   // skins SE, SF of this rebuild (WorldConfig::broad_phase_margin_skins).
   bool broad_phase_still_valid() const;
   void rebuild();
-  void assign_owners(Pairs& P, int threads) const;
+  void assign_owners(Pairs& P, const Pairs& prev, int threads) const;
   void compute_forces();
   void evaluate_pairs();
   void gather_forces();

@@ -35,14 +35,25 @@ PairClass classify(uint32_t a, uint32_t b) {
 // owner): 1 for a listed pair, 4 for one touching at the last step (a contact costs several
 // apart tests). Cuts on a histogram of 4,096 bins: O(pairs), deterministic.
 //
+// The work model is corrected by measurement: with the previous list's cut along the same axis
+// and its loops timed, a bin's work is scaled by the measured seconds per unit of work of the
+// owner it had then (square root: half the correction at a time, against oscillation; within
+// [0.5, 2]). The pair classes cost differently (a C3 cast's two threads were idle 9 % of the
+// time at a barrier with the unit model alone). The cut changes only which thread computes
+// what, never a result.
+//
 // The axis: of x, y and z, the one with the fewest boundary spheres plus owner changes along
 // the pair list and along the element arrays. A change of owner between neighbouring entries
 // puts both threads' data in one cache line, which then moves between the cores at every step:
 // on B1b (elements numbered x fastest) slabs along x made two threads 25 % slower than slabs
 // along y or z.
-void World::assign_owners(Pairs& P, int threads) const {
+void World::assign_owners(Pairs& P, const Pairs& prev, int threads) const {
   P.owner_pairs.clear();
   P.owner_elements.clear();
+  P.owner_axis = -1;
+  P.owner_cut_m.clear();
+  P.owner_work.clear();
+  P.owner_seconds.clear();
   P.boundary_elements.clear();
   P.boundary_members.clear();
   std::fill(P.gathered_side.begin(), P.gathered_side.end(), uint8_t(0));
@@ -61,8 +72,7 @@ void World::assign_owners(Pairs& P, int threads) const {
   auto sphere = [&](uint32_t id) { return is_member(id) ? ne + (id & ~kFibreBit) : size_t(id); };
   auto position = [&](size_t i) -> const Vec3& { return i < ne ? X[i] : XM[i - ne]; };
   std::vector<double> pair_work(np);
-  double total = 0;
-  for (size_t p = 0; p < np; ++p) total += pair_work[p] = P.hist[p].touching ? 4.0 : 1.0;
+  for (size_t p = 0; p < np; ++p) pair_work[p] = P.hist[p].touching ? 4.0 : 1.0;
   const int T = std::min(threads, 255);
   constexpr int kBins = 4096;
   std::vector<uint16_t> sphere_bin(ne + ns);
@@ -79,13 +89,37 @@ void World::assign_owners(Pairs& P, int threads) const {
     }
     std::fill(work.begin(), work.end(), 0.0);
     for (size_t p = 0; p < np; ++p) work[sphere_bin[sphere(uint32_t(P.key[p] >> 32))]] += pair_work[p];
+    const bool measured = prev.owner_axis == axis && int(prev.owner_seconds.size()) == T &&
+                          *std::min_element(prev.owner_seconds.begin(), prev.owner_seconds.end()) > 0;
+    std::vector<double> scale(size_t(T), 1.0);
+    if (measured) {
+      double mean = 0;
+      for (int o = 0; o < T; ++o) mean += prev.owner_seconds[o] / std::max(prev.owner_work[o], 1.0) / T;
+      for (int o = 0; o < T; ++o)
+        scale[o] = std::clamp(std::sqrt(prev.owner_seconds[o] / std::max(prev.owner_work[o], 1.0) / mean), 0.5, 2.0);
+    }
+    double total_axis = 0;
+    for (int b = 0; b < kBins; ++b) {
+      if (measured) {
+        const double x_m = lo[axis] + (b + 0.5) / per_m;
+        const int o = int(std::upper_bound(prev.owner_cut_m.begin(), prev.owner_cut_m.end(), x_m) - prev.owner_cut_m.begin());
+        work[b] *= scale[o];
+      }
+      total_axis += work[b];
+    }
+    std::vector<double> cut_m, owner_work(size_t(T), 0.0);
     double cum = 0;
     int owner = 0;
     for (int b = 0; b < kBins; ++b) {
       owner_of_bin[b] = uint8_t(owner);
+      owner_work[owner] += work[b];
       cum += work[b];
-      while (owner + 1 < T && cum >= total * double(owner + 1) / T) ++owner;
+      while (owner + 1 < T && cum >= total_axis * double(owner + 1) / T) {
+        ++owner;
+        cut_m.push_back(lo[axis] + (b + 1) / per_m);
+      }
     }
+    while (int(cut_m.size()) < T - 1) cut_m.push_back(hi[axis]);
     for (size_t i = 0; i < ne + ns; ++i) owner_of[i] = owner_of_bin[sphere_bin[i]];
     std::fill(boundary.begin(), boundary.end(), uint8_t(0));
     size_t changes = 0;
@@ -101,6 +135,9 @@ void World::assign_owners(Pairs& P, int threads) const {
     const size_t score = changes + size_t(std::count(boundary.begin(), boundary.end(), uint8_t(1)));
     if (score < best_score) {
       best_score = score;
+      P.owner_axis = axis;
+      P.owner_cut_m = cut_m;
+      P.owner_work = owner_work;
       best_owner.swap(owner_of);
       best_boundary.swap(boundary);
       owner_of.resize(ne + ns);
@@ -108,6 +145,7 @@ void World::assign_owners(Pairs& P, int threads) const {
     }
   }
   if (best_owner.empty()) return;  // all spheres at one point
+  P.owner_seconds.assign(size_t(T), 0.0);
   P.owner_pairs.assign(size_t(T), {});
   for (size_t p = 0; p < np; ++p) {
     const uint32_t b = uint32_t(P.key[p]);
@@ -344,7 +382,7 @@ void World::rebuild() {
       else next.element_entry[fill_e[id]++] = uint32_t(p * 2 + side);
     }
   }
-  assign_owners(next, omp_get_max_threads());
+  assign_owners(next, prev, omp_get_max_threads());
   stats_.boundary_spheres = next.boundary_elements.size() + next.boundary_members.size();
   // The member sums are scratch of every step: keep their storage (12 MB for the C3 cube)
   // instead of allocating it again after each rebuild.
@@ -436,6 +474,7 @@ void World::evaluate_pairs() {
 #pragma omp for schedule(static)
     for (long s = 0; s < nm; ++s) P.member_touched[s] = 0;
     for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads()) {
+      const double start_s = split ? omp_get_wtime() : 0.0;
       const uint32_t* owned = split ? P.owner_pairs[size_t(o)].data() : nullptr;
       const long n_owned = split ? long(P.owner_pairs[size_t(o)].size()) : np;
       for (long i = 0; i < n_owned; ++i) {
@@ -619,6 +658,7 @@ void World::evaluate_pairs() {
         h.touching = 1;
         ++active_count;
       }
+      if (split) P.owner_seconds[size_t(o)] += omp_get_wtime() - start_s;
     }
     if (split) {
       // The boundary spheres, once every pair is evaluated: their rows in pair order.

@@ -40,6 +40,11 @@ struct World::Pairs {
   // The elements of each owner, ascending: the kick and the drift move each element on the
   // thread that evaluates its pairs, so that its data stay in that core's cache.
   std::vector<std::vector<uint32_t>> owner_elements;
+  // The cut (axis, owner_cut_m: the T - 1 slab boundaries), the estimated work of each owner,
+  // and the seconds its pair loop took since: the next rebuild's cut corrects the work model by
+  // the measured cost per unit of work (World::assign_owners).
+  int owner_axis = -1;
+  std::vector<double> owner_cut_m, owner_work, owner_seconds;
   // Fibre members' sums for the fibre sums (gather_forces); valid only where member_touched is
   // set (zeroed at the member's first pair of the step).
   std::vector<Vec3> member_force_N, member_torque_N_m;

@@ -173,11 +173,12 @@ TEST(PairList, TrajectoriesDoNotDependOnTheThreadCount) {
 
 // The broad phase's margin changes how often its tree is queried, never the Verlet list (its
 // distance test is exact): the trajectories are bit-identical with no margin (a query at every
-// rebuild) and with wide ones, which query less often.
+// rebuild) and with wide ones, which query less often. Fixed 0.5 mm skin: the margin is in
+// minimum skins (with per-body skins of 0.1-5 mm it would be too thin to matter).
 TEST(PairList, TrajectoriesDoNotDependOnTheBroadPhaseMargin) {
-  const DropRun none = drop(0.1e-3, 5e-3, 0.0);
-  const DropRun some = drop(0.1e-3, 5e-3, 3.0);
-  const DropRun wide = drop(0.1e-3, 5e-3, 8.0);
+  const DropRun none = drop(0.5e-3, 0.0, 0.0);
+  const DropRun some = drop(0.5e-3, 0.0, 3.0);
+  const DropRun wide = drop(0.5e-3, 0.0, 8.0);
   ASSERT_GT(none.stats.contacts, 10u);
   EXPECT_EQ(none.stats.broad_phase_queries, none.stats.rebuilds);
   EXPECT_LT(some.stats.broad_phase_queries, none.stats.rebuilds * 2 / 3);
