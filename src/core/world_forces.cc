@@ -473,192 +473,196 @@ void World::evaluate_pairs() {
     }
 #pragma omp for schedule(static)
     for (long s = 0; s < nm; ++s) P.member_touched[s] = 0;
-    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads()) {
-      const double start_s = split ? omp_get_wtime() : 0.0;
-      const uint32_t* owned = split ? P.owner_pairs[size_t(o)].data() : nullptr;
-      const long n_owned = split ? long(P.owner_pairs[size_t(o)].size()) : np;
-      for (long i = 0; i < n_owned; ++i) {
-        const long p = owned ? long(owned[i]) : i;
-        const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
-        const PairClass cls = P.cls[p];
-        ContactHistory& h = P.hist[p];
-        // Positions first: most list entries are apart (the skin), and those need no velocities.
-        auto position = [&](uint32_t id) -> const Vec3& {
-          return is_member(id) ? F.member_position_m[id & ~kFibreBit] : E.position_m[id];
-        };
-        const Vec3& xa = position(a);
-        const bool wall = is_wall(b);
-        const double ra = is_member(a) ? r_f : E.outer_radius_m[a];
-        const double rb = wall ? 0.0 : (is_member(b) ? r_f : E.outer_radius_m[b]);
-        // Centre distance beyond which the pair's law gives no force and no state to keep.
-        double reach;
-        if (hooke) reach = ra + rb;
-        else switch (cls) {
-            case PairClass::kBallBall:
-              reach = E.core_radius_m[a] + E.core_radius_m[b] + P.ball_ball_law[P.law[p]].s_rup_m;
-              break;
-            case PairClass::kBallWall: reach = ra; break;
-            case PairClass::kBallClump: reach = ra + r_f; break;
-            case PairClass::kClumpClump: reach = 2 * r_f + sp.clump_clump.paste_film_m; break;
-            default: reach = r_f + sp.clump_wall.paste_film_m; break;
-          }
-        const Wall* W = wall ? &walls_[b & ~kWallBit] : nullptr;
-        Vec3 wall_normal = Vec3::UnitZ();
-        const double wall_dist = wall ? wall_distance_m(*W, xa, wall_normal) : 0.0;
-        const Vec3 d = wall ? Vec3::Zero() : Vec3(xa - position(b));
-        if (wall ? wall_dist >= reach : d.squaredNorm() >= reach * reach) {
-          // Apart: forget shear, slider and bridge (S >= S_rup breaks it); no force is written,
-          // the gather skips inactive pairs. A pair neither touching nor bridged holds no state
-          // already (the not-touching path below clears it), so most apart pairs write nothing.
-          // Nor is `active` stored unless it changes: on two threads, stores to the lines that
-          // hold the other thread's pairs too would bounce them between the cores.
-          if (h.touching | h.bridge) h = ContactHistory{};
-          if (P.active[p]) P.active[p] = 0;
-          continue;
+    // One pair: its law, then its force to its spheres (always inlined: the two loops below are
+    // the one-thread list and a thread's owned pairs, without a per-pair branch between them).
+    auto evaluate = [&](const long p) __attribute__((always_inline)) {
+      const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
+      const PairClass cls = P.cls[p];
+      ContactHistory& h = P.hist[p];
+      // Positions first: most list entries are apart (the skin), and those need no velocities.
+      auto position = [&](uint32_t id) -> const Vec3& {
+        return is_member(id) ? F.member_position_m[id & ~kFibreBit] : E.position_m[id];
+      };
+      const Vec3& xa = position(a);
+      const bool wall = is_wall(b);
+      const double ra = is_member(a) ? r_f : E.outer_radius_m[a];
+      const double rb = wall ? 0.0 : (is_member(b) ? r_f : E.outer_radius_m[b]);
+      // Centre distance beyond which the pair's law gives no force and no state to keep.
+      double reach;
+      if (hooke) reach = ra + rb;
+      else switch (cls) {
+          case PairClass::kBallBall:
+            reach = E.core_radius_m[a] + E.core_radius_m[b] + P.ball_ball_law[P.law[p]].s_rup_m;
+            break;
+          case PairClass::kBallWall: reach = ra; break;
+          case PairClass::kBallClump: reach = ra + r_f; break;
+          case PairClass::kClumpClump: reach = 2 * r_f + sp.clump_clump.paste_film_m; break;
+          default: reach = r_f + sp.clump_wall.paste_film_m; break;
         }
-        // Kinematics of the two spheres: position, centre velocity, angular velocity.
-        Vec3 va, wa, xb = Vec3::Zero(), vb = Vec3::Zero(), wb = Vec3::Zero();
-        auto motion = [&](uint32_t id, const Vec3& x, Vec3& v, Vec3& w) {
-          if (is_member(id)) {
-            const uint32_t f = uint32_t((id & ~kFibreBit) / M);
-            w = F.angular_velocity_rad_per_s[f];
-            v = F.velocity_m_per_s[f] + w.cross(x - F.position_m[f]);
-          } else {
-            v = E.velocity_m_per_s[id];
-            w = E.angular_velocity_rad_per_s[id];
-          }
-        };
-        motion(a, xa, va, wa);
-        Vec3 n;
-        double dist;
-        if (wall) {
-          dist = wall_dist;
-          n = wall_normal;
-          vb = W->velocity_m_per_s;  // a moving wall (the lifted cone) drags what it touches
-        } else {
-          xb = position(b);
-          motion(b, xb, vb, wb);
-          dist = d.norm();
-          n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
-        }
-        const double rate = n.dot(va - vb);  // dS/dt: > 0 when separating
-        double f_n = 0, la = 0, lb = 0;      // normal force (repulsive > 0), lever arms
-        bool touching = false;
-        double mu = sp.mu_outer;
-
-        if (hooke) {
-          // Benchmark law B1/B2 for every class: overlap of the spheres (or sphere and plane).
-          const double overlap = ra + rb - dist;
-          touching = overlap > 0;
-          if (touching) {
-            f_n = linear_hooke_normal_N(hk.k_n_N_per_m, hk.c_n_N_s_per_m[int(cls)], overlap, rate);
-            la = ra - 0.5 * overlap;
-            lb = rb - 0.5 * overlap;
-          }
-        } else {
-          // Table 3: the law of each pair class.
-          switch (cls) {
-            case PairClass::kBallBall: {
-              const SixZoneLaw& law = P.ball_ball_law[P.law[p]];
-              const double core_gap = dist - (E.core_radius_m[a] + E.core_radius_m[b]);
-              touching = core_gap < law.paste_sum_m || (h.bridge && core_gap < law.s_rup_m);
-              f_n = law.force_N(core_gap, rate, h.bridge);
-              mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
-              la = dist * ra / (ra + rb);
-              lb = dist - la;
-              break;
-            }
-            case PairClass::kBallWall: {
-              const double paste_gap = dist - E.outer_radius_m[a], core_gap = dist - E.core_radius_m[a];
-              touching = paste_gap < 0;
-              f_n = kelvin_wall_force_N(sp.ball_wall, sp.ball_ball.k_aggregate_N_per_m, paste_gap, core_gap, rate);
-              mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
-              la = dist;
-              break;
-            }
-            case PairClass::kBallClump: {
-              // Gap to the element's paste surface; the aggregate core is a hard limit.
-              const double overlap = E.outer_radius_m[a] + r_f - dist;
-              const double core_overlap = E.core_radius_m[a] + r_f - dist;
-              touching = overlap > 0;
-              if (touching) {
-                start_bingham_contact(h, overlap, rate, dt);
-                f_n = bingham_normal_force_N(normal_bc, overlap, h.normal_plastic_m);
-                if (core_overlap > 0)
-                  f_n += sp.ball_clump.k_hard_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
-              }
-              mu = core_overlap > 0 ? sp.mu_inner : sp.mu_outer;
-              la = dist - r_f;
-              lb = r_f;
-              break;
-            }
-            case PairClass::kClumpClump: {
-              // Paste film between the wires, then steel on steel.
-              const double steel_overlap = 2 * r_f - dist;
-              const double overlap = steel_overlap + sp.clump_clump.paste_film_m;
-              touching = overlap > 0;
-              if (touching) {
-                start_bingham_contact(h, overlap, rate, dt);
-                f_n = bingham_normal_force_N(normal_cc, overlap, h.normal_plastic_m);
-              }
-              if (steel_overlap > 0)
-                f_n += sp.clump_clump.k_hard_N_per_m * steel_overlap - sp.clump_clump.c_n_N_s_per_m * rate;
-              mu = sp.mu_inner;
-              la = lb = 0.5 * dist;
-              break;
-            }
-            case PairClass::kClumpWall: {
-              // Paste film on the formwork, then steel on the formwork.
-              const double steel_overlap = r_f - dist;
-              const double overlap = steel_overlap + sp.clump_wall.paste_film_m;
-              touching = overlap > 0;
-              if (touching) {
-                start_bingham_contact(h, overlap, rate, dt);
-                f_n = bingham_normal_force_N(normal_cw, overlap, h.normal_plastic_m);
-              }
-              if (steel_overlap > 0)
-                f_n += sp.clump_wall.k_hard_N_per_m * steel_overlap - sp.clump_wall.c_n_N_s_per_m * rate;
-              mu = sp.mu_inner;
-              la = dist;
-              break;
-            }
-          }
-        }
-        if (!touching) {
-          // Separated: the contact forgets its shear and slider state (the bridge keeps its own
-          // memory inside the six-zone law).
-          // A pair not touching at the last step holds no shear or slider state already (both
-          // are set only below, with `touching`): no store then.
-          if (h.touching) {
-            const uint8_t bridge = h.bridge;
-            h = ContactHistory{};
-            h.bridge = bridge;
-          }
-          if (P.active[p]) P.active[p] = 0;
-          continue;
-        }
-        // Relative velocity of the contact points (a relative to b), tangential part.
-        const Vec3 v_rel = (va + wa.cross(-la * n)) - (vb + wb.cross(lb * n));
-        const Vec3 v_t = v_rel - n * n.dot(v_rel);
-        const Vec3 f_t = hooke ? linear_hooke_tangential_N(hk.k_t_N_per_m, hk.mu, n, v_t, dt, f_n, h.shear_force_N)
-                               : bingham_hooke_force_N(tangential[int(cls)], n, v_t, f_n, mu, h.shear_force_N);
-        const Vec3 force_on_a = f_n * n + f_t;
-        const Vec3 torque_a = (-la * n).cross(f_t);
-        const Vec3 torque_b = (lb * n).cross(-f_t);
-        // A boundary sphere's side goes through the per-pair outputs; the others' straight in.
-        const uint8_t gathered = P.gathered_side[p];
-        if (gathered) {
-          P.force_on_a_N[p] = force_on_a;
-          P.torque_a_N_m[p] = torque_a;
-          P.torque_b_N_m[p] = torque_b;
-        }
-        if (!(gathered & 1)) scatter_to(a, 0, force_on_a, torque_a);
-        if (!(gathered & 2)) scatter_to(b, 1, force_on_a, torque_b);
-        if (!P.active[p]) P.active[p] = 1;
-        h.touching = 1;
-        ++active_count;
+      const Wall* W = wall ? &walls_[b & ~kWallBit] : nullptr;
+      Vec3 wall_normal = Vec3::UnitZ();
+      const double wall_dist = wall ? wall_distance_m(*W, xa, wall_normal) : 0.0;
+      const Vec3 d = wall ? Vec3::Zero() : Vec3(xa - position(b));
+      if (wall ? wall_dist >= reach : d.squaredNorm() >= reach * reach) {
+        // Apart: forget shear, slider and bridge (S >= S_rup breaks it); no force is written,
+        // the gather skips inactive pairs. A pair neither touching nor bridged holds no state
+        // already (the not-touching path below clears it), so most apart pairs write nothing.
+        // Nor is `active` stored unless it changes: on two threads, stores to the lines that
+        // hold the other thread's pairs too would bounce them between the cores.
+        if (h.touching | h.bridge) h = ContactHistory{};
+        if (P.active[p]) P.active[p] = 0;
+        return;
       }
-      if (split) P.owner_seconds[size_t(o)] += omp_get_wtime() - start_s;
+      // Kinematics of the two spheres: position, centre velocity, angular velocity.
+      Vec3 va, wa, xb = Vec3::Zero(), vb = Vec3::Zero(), wb = Vec3::Zero();
+      auto motion = [&](uint32_t id, const Vec3& x, Vec3& v, Vec3& w) {
+        if (is_member(id)) {
+          const uint32_t f = uint32_t((id & ~kFibreBit) / M);
+          w = F.angular_velocity_rad_per_s[f];
+          v = F.velocity_m_per_s[f] + w.cross(x - F.position_m[f]);
+        } else {
+          v = E.velocity_m_per_s[id];
+          w = E.angular_velocity_rad_per_s[id];
+        }
+      };
+      motion(a, xa, va, wa);
+      Vec3 n;
+      double dist;
+      if (wall) {
+        dist = wall_dist;
+        n = wall_normal;
+        vb = W->velocity_m_per_s;  // a moving wall (the lifted cone) drags what it touches
+      } else {
+        xb = position(b);
+        motion(b, xb, vb, wb);
+        dist = d.norm();
+        n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+      }
+      const double rate = n.dot(va - vb);  // dS/dt: > 0 when separating
+      double f_n = 0, la = 0, lb = 0;      // normal force (repulsive > 0), lever arms
+      bool touching = false;
+      double mu = sp.mu_outer;
+
+      if (hooke) {
+        // Benchmark law B1/B2 for every class: overlap of the spheres (or sphere and plane).
+        const double overlap = ra + rb - dist;
+        touching = overlap > 0;
+        if (touching) {
+          f_n = linear_hooke_normal_N(hk.k_n_N_per_m, hk.c_n_N_s_per_m[int(cls)], overlap, rate);
+          la = ra - 0.5 * overlap;
+          lb = rb - 0.5 * overlap;
+        }
+      } else {
+        // Table 3: the law of each pair class.
+        switch (cls) {
+          case PairClass::kBallBall: {
+            const SixZoneLaw& law = P.ball_ball_law[P.law[p]];
+            const double core_gap = dist - (E.core_radius_m[a] + E.core_radius_m[b]);
+            touching = core_gap < law.paste_sum_m || (h.bridge && core_gap < law.s_rup_m);
+            f_n = law.force_N(core_gap, rate, h.bridge);
+            mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
+            la = dist * ra / (ra + rb);
+            lb = dist - la;
+            break;
+          }
+          case PairClass::kBallWall: {
+            const double paste_gap = dist - E.outer_radius_m[a], core_gap = dist - E.core_radius_m[a];
+            touching = paste_gap < 0;
+            f_n = kelvin_wall_force_N(sp.ball_wall, sp.ball_ball.k_aggregate_N_per_m, paste_gap, core_gap, rate);
+            mu = core_gap < 0 ? sp.mu_inner : sp.mu_outer;
+            la = dist;
+            break;
+          }
+          case PairClass::kBallClump: {
+            // Gap to the element's paste surface; the aggregate core is a hard limit.
+            const double overlap = E.outer_radius_m[a] + r_f - dist;
+            const double core_overlap = E.core_radius_m[a] + r_f - dist;
+            touching = overlap > 0;
+            if (touching) {
+              start_bingham_contact(h, overlap, rate, dt);
+              f_n = bingham_normal_force_N(normal_bc, overlap, h.normal_plastic_m);
+              if (core_overlap > 0)
+                f_n += sp.ball_clump.k_hard_N_per_m * core_overlap - sp.ball_clump.c_n_N_s_per_m * rate;
+            }
+            mu = core_overlap > 0 ? sp.mu_inner : sp.mu_outer;
+            la = dist - r_f;
+            lb = r_f;
+            break;
+          }
+          case PairClass::kClumpClump: {
+            // Paste film between the wires, then steel on steel.
+            const double steel_overlap = 2 * r_f - dist;
+            const double overlap = steel_overlap + sp.clump_clump.paste_film_m;
+            touching = overlap > 0;
+            if (touching) {
+              start_bingham_contact(h, overlap, rate, dt);
+              f_n = bingham_normal_force_N(normal_cc, overlap, h.normal_plastic_m);
+            }
+            if (steel_overlap > 0)
+              f_n += sp.clump_clump.k_hard_N_per_m * steel_overlap - sp.clump_clump.c_n_N_s_per_m * rate;
+            mu = sp.mu_inner;
+            la = lb = 0.5 * dist;
+            break;
+          }
+          case PairClass::kClumpWall: {
+            // Paste film on the formwork, then steel on the formwork.
+            const double steel_overlap = r_f - dist;
+            const double overlap = steel_overlap + sp.clump_wall.paste_film_m;
+            touching = overlap > 0;
+            if (touching) {
+              start_bingham_contact(h, overlap, rate, dt);
+              f_n = bingham_normal_force_N(normal_cw, overlap, h.normal_plastic_m);
+            }
+            if (steel_overlap > 0)
+              f_n += sp.clump_wall.k_hard_N_per_m * steel_overlap - sp.clump_wall.c_n_N_s_per_m * rate;
+            mu = sp.mu_inner;
+            la = dist;
+            break;
+          }
+        }
+      }
+      if (!touching) {
+        // Separated: the contact forgets its shear and slider state (the bridge keeps its own
+        // memory inside the six-zone law).
+        // A pair not touching at the last step holds no shear or slider state already (both
+        // are set only below, with `touching`): no store then.
+        if (h.touching) {
+          const uint8_t bridge = h.bridge;
+          h = ContactHistory{};
+          h.bridge = bridge;
+        }
+        if (P.active[p]) P.active[p] = 0;
+        return;
+      }
+      // Relative velocity of the contact points (a relative to b), tangential part.
+      const Vec3 v_rel = (va + wa.cross(-la * n)) - (vb + wb.cross(lb * n));
+      const Vec3 v_t = v_rel - n * n.dot(v_rel);
+      const Vec3 f_t = hooke ? linear_hooke_tangential_N(hk.k_t_N_per_m, hk.mu, n, v_t, dt, f_n, h.shear_force_N)
+                             : bingham_hooke_force_N(tangential[int(cls)], n, v_t, f_n, mu, h.shear_force_N);
+      const Vec3 force_on_a = f_n * n + f_t;
+      const Vec3 torque_a = (-la * n).cross(f_t);
+      const Vec3 torque_b = (lb * n).cross(-f_t);
+      // A boundary sphere's side goes through the per-pair outputs; the others' straight in.
+      const uint8_t gathered = P.gathered_side[p];
+      if (gathered) {
+        P.force_on_a_N[p] = force_on_a;
+        P.torque_a_N_m[p] = torque_a;
+        P.torque_b_N_m[p] = torque_b;
+      }
+      if (!(gathered & 1)) scatter_to(a, 0, force_on_a, torque_a);
+      if (!(gathered & 2)) scatter_to(b, 1, force_on_a, torque_b);
+      if (!P.active[p]) P.active[p] = 1;
+      h.touching = 1;
+      ++active_count;
+    };
+    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads()) {
+      if (!split) {
+        for (long p = 0; p < np; ++p) evaluate(p);
+        break;
+      }
+      const double start_s = omp_get_wtime();
+      for (const uint32_t p : P.owner_pairs[size_t(o)]) evaluate(long(p));
+      P.owner_seconds[size_t(o)] += omp_get_wtime() - start_s;
     }
     if (split) {
       // The boundary spheres, once every pair is evaluated: their rows in pair order.
