@@ -461,18 +461,28 @@ void World::evaluate_pairs() {
   // Owners (Pairs::owner_pairs): list o is evaluated by thread o; a thread with several lists
   // (fewer threads than owners) takes them in turn. A list's cost is balanced at the rebuild.
   const bool split = !P.owner_pairs.empty();
-  const int lists = split ? int(P.owner_pairs.size()) : 1;
   size_t active_count = 0;
 #pragma omp parallel reduction(+ : active_count) if (split)
   {
-    // Sums start as the gather's: gravity on an element, zero (at first touch) on a member.
-#pragma omp for schedule(static)
-    for (long e = 0; e < ne; ++e) {
-      elements_.force_N[e] = E.mass_kg[e] * g;
-      elements_.torque_N_m[e] = Vec3::Zero();
+    // Sums start as the gather's: gravity on an element, zero (at first touch) on a member. Each
+    // thread starts its own elements' sums, the only ones it adds to before the barrier below
+    // (a boundary element's sum is started again in its gather), so no barrier is needed here;
+    // the members are cleared in halves, and waited for.
+    const int lists = split ? int(P.owner_pairs.size()) : 1;
+    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads()) {
+      auto start_sum = [&](long e) {
+        elements_.force_N[e] = E.mass_kg[e] * g;
+        elements_.torque_N_m[e] = Vec3::Zero();
+      };
+      if (split)
+        for (const uint32_t e : P.owner_elements[size_t(o)]) start_sum(long(e));
+      else
+        for (long e = 0; e < ne; ++e) start_sum(e);
     }
+    if (nm > 0) {
 #pragma omp for schedule(static)
-    for (long s = 0; s < nm; ++s) P.member_touched[s] = 0;
+      for (long s = 0; s < nm; ++s) P.member_touched[s] = 0;
+    }
     // One pair: its law, then its force to its spheres (always inlined: the two loops below are
     // the one-thread list and a thread's owned pairs, without a per-pair branch between them).
     auto evaluate = [&](const long p) __attribute__((always_inline)) {
@@ -665,7 +675,8 @@ void World::evaluate_pairs() {
       P.owner_seconds[size_t(o)] += omp_get_wtime() - start_s;
     }
     if (split) {
-      // The boundary spheres, once every pair is evaluated: their rows in pair order.
+      // The boundary spheres, once every pair is evaluated: their rows in pair order (the end of
+      // the region waits for them).
 #pragma omp barrier
 #pragma omp for schedule(static) nowait
       for (size_t i = 0; i < P.boundary_elements.size(); ++i) {
@@ -675,7 +686,7 @@ void World::evaluate_pairs() {
         elements_.force_N[e] = f;
         elements_.torque_N_m[e] = t;
       }
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (size_t i = 0; i < P.boundary_members.size(); ++i) {
         const uint32_t s = P.boundary_members[i];
         Vec3 f = Vec3::Zero(), t = Vec3::Zero();
