@@ -182,6 +182,22 @@ inline double bingham_normal_force_N(const BinghamParams& p, double overlap_m, d
   return bingham_normal_force_N(BinghamStep(p, dt_s), overlap_m, plastic_m);
 }
 
+// Clump–clump and clump–wall (Table 3): the paste film of thickness p.paste_film_m, a Bingham
+// element (slider in h) while it is squeezed (steel overlap + film > 0), then the steel's hard
+// limit (k_hard, c_n) once the steel itself overlaps. touching: the film is squeezed.
+inline double film_then_steel_force_N(const BinghamParams& p, const BinghamStep& step, double steel_overlap_m,
+                                      double gap_rate_m_per_s, double dt_s, ContactHistory& h, bool& touching) {
+  const double overlap_m = steel_overlap_m + p.paste_film_m;
+  touching = overlap_m > 0;
+  double f_n = 0;
+  if (touching) {
+    start_bingham_contact(h, overlap_m, gap_rate_m_per_s, dt_s);
+    f_n = bingham_normal_force_N(step, overlap_m, h.normal_plastic_m);
+  }
+  if (steel_overlap_m > 0) f_n += p.k_hard_N_per_m * steel_overlap_m - p.c_n_N_s_per_m * gap_rate_m_per_s;
+  return f_n;
+}
+
 inline Vec3 rotate_into_plane(const Vec3& f, const Vec3& n) {
   const double mag2 = f.squaredNorm();
   if (mag2 == 0.0) return f;

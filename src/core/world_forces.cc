@@ -599,36 +599,16 @@ void World::evaluate_pairs() {
             lb = r_f;
             break;
           }
-          case PairClass::kClumpClump: {
-            // Paste film between the wires, then steel on steel.
-            const double steel_overlap = 2 * r_f - dist;
-            const double overlap = steel_overlap + sp.clump_clump.paste_film_m;
-            touching = overlap > 0;
-            if (touching) {
-              start_bingham_contact(h, overlap, rate, dt);
-              f_n = bingham_normal_force_N(normal_cc, overlap, h.normal_plastic_m);
-            }
-            if (steel_overlap > 0)
-              f_n += sp.clump_clump.k_hard_N_per_m * steel_overlap - sp.clump_clump.c_n_N_s_per_m * rate;
+          case PairClass::kClumpClump:  // paste film between the wires, then steel on steel
+            f_n = film_then_steel_force_N(sp.clump_clump, normal_cc, 2 * r_f - dist, rate, dt, h, touching);
             mu = sp.mu_inner;
             la = lb = 0.5 * dist;
             break;
-          }
-          case PairClass::kClumpWall: {
-            // Paste film on the formwork, then steel on the formwork.
-            const double steel_overlap = r_f - dist;
-            const double overlap = steel_overlap + sp.clump_wall.paste_film_m;
-            touching = overlap > 0;
-            if (touching) {
-              start_bingham_contact(h, overlap, rate, dt);
-              f_n = bingham_normal_force_N(normal_cw, overlap, h.normal_plastic_m);
-            }
-            if (steel_overlap > 0)
-              f_n += sp.clump_wall.k_hard_N_per_m * steel_overlap - sp.clump_wall.c_n_N_s_per_m * rate;
+          case PairClass::kClumpWall:  // paste film on the formwork, then steel on the formwork
+            f_n = film_then_steel_force_N(sp.clump_wall, normal_cw, r_f - dist, rate, dt, h, touching);
             mu = sp.mu_inner;
             la = dist;
             break;
-          }
         }
       }
       if (!touching) {

@@ -174,8 +174,9 @@ Options parse(int argc, char** argv) {
     else if (a == "--skin-max") o.skin_max_mm = parse_double(a, value(), 0.0);
     else if (a == "--broad-phase-margin") {
       const char* text = value();
-      o.margin_skins = std::strtod(text, nullptr);
-      if (!(o.margin_skins >= 0)) usage(a + " wants a number >= 0, got '" + text + "'");
+      char* end = nullptr;
+      o.margin_skins = std::strtod(text, &end);
+      if (end == text || *end != '\0' || !(o.margin_skins >= 0)) usage(a + " wants a number >= 0, got '" + text + "'");
     }
     else if (a == "--help" || a == "-h") usage("help");
     else usage("unknown option '" + a + "'");
