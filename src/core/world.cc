@@ -218,29 +218,88 @@ void World::set_time_step(double dt_s) {
 
 Vec3 World::fibre_direction(uint32_t f) const { return fibres_.orientation[f] * Vec3::UnitX(); }
 
-void World::update_members() {
-  const size_t M = fibre_geometry_.member_m.size();
-  const long nf = long(fibres_.size());
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
-  for (long f = 0; f < nf; ++f) {
-    const Mat3 R = fibres_.orientation[f].toRotationMatrix();
-    const Vec3 X = fibres_.position_m[f];
-    Vec3* out = &fibres_.member_position_m[size_t(f) * M];
-    for (size_t k = 0; k < M; ++k) out[k] = X + R * fibre_geometry_.member_m[k];
+// Per-body pieces of the time step. The whole-array loops below (a step that starts by
+// evaluating the forces, a restart, the mortar-drag path) and the fused pass between two force
+// evaluations (between_forces) run the same operations on each body, so both give the same bits.
+inline void World::kick_element(size_t e, double h) {
+  auto& E = elements_;
+  if (E.fixed[e]) return;
+  E.velocity_m_per_s[e] += h / E.mass_kg[e] * E.force_N[e];
+  E.angular_velocity_rad_per_s[e] += h / E.inertia_kg_m2[e] * E.torque_N_m[e];
+}
+
+inline void World::kick_fibre(size_t f, double h) {
+  auto& F = fibres_;
+  F.velocity_m_per_s[f] += h / fibre_geometry_.mass_kg * F.force_N[f];
+  F.angular_momentum_N_m_s[f] += h * F.torque_N_m[f];
+  if (!config_.resolve_fibre_spin) {
+    // Frozen spin: the axial angular momentum I_x w_x of a wire is negligible (I_x tiny), so
+    // L keeps no component along the shaft p; the axial torque goes into the constraint.
+    const Vec3 p = F.orientation[f] * Vec3::UnitX();
+    F.angular_momentum_N_m_s[f] -= p * p.dot(F.angular_momentum_N_m_s[f]);
   }
 }
 
-void World::update_fibre_angular_velocity() {
-  const Vec3 inv_I = fibre_geometry_.principal_inertia_kg_m2.cwiseInverse();
-  const long nf = long(fibres_.size());
-  const bool spin = config_.resolve_fibre_spin;
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
-  for (long f = 0; f < nf; ++f) {
-    const Mat3 R = fibres_.orientation[f].toRotationMatrix();
-    Vec3 body_L = R.transpose() * fibres_.angular_momentum_N_m_s[f];
-    if (!spin) body_L.x() = 0;
-    fibres_.angular_velocity_rad_per_s[f] = R * body_L.cwiseProduct(inv_I);
+inline void World::drift_fibre(size_t f, double h) {
+  auto& F = fibres_;
+  const Vec3 I = fibre_geometry_.principal_inertia_kg_m2;
+  // Free-rotor splitting (Dullweber, Leimkuhler & McLachlan 1997, "NO_SQUISH"-type): exact
+  // rotations about single principal axes, y(h/2) z(h/2) x(h) z(h/2) y(h/2), with the fast
+  // axis (x, the shaft: I_x ~ 2e-4 I_y) in the middle. Symplectic and time-reversible: the
+  // world angular momentum is conserved exactly, the energy error stays bounded.
+  constexpr int kAxis[5] = {1, 2, 0, 2, 1};
+  constexpr double kFrac[5] = {0.5, 0.5, 1.0, 0.5, 0.5};
+  F.position_m[f] += h * F.velocity_m_per_s[f];
+  Quat q = F.orientation[f];
+  const Vec3 L = F.angular_momentum_N_m_s[f];
+  for (int s = 0; s < 5; ++s) {
+    const int k = kAxis[s];
+    if (k == 0 && !config_.resolve_fibre_spin) continue;  // axial spin frozen
+    const double body_L_k = (q.conjugate() * L)[k];
+    const double angle = kFrac[s] * h * body_L_k / I[k];
+    q = q * Quat(Eigen::AngleAxisd(angle, Vec3::Unit(k)));
   }
+  F.orientation[f] = q.normalized();
+}
+
+inline void World::place_members(size_t f) {
+  const size_t M = fibre_geometry_.member_m.size();
+  const Mat3 R = fibres_.orientation[f].toRotationMatrix();
+  const Vec3 X = fibres_.position_m[f];
+  Vec3* out = &fibres_.member_position_m[f * M];
+  for (size_t k = 0; k < M; ++k) out[k] = X + R * fibre_geometry_.member_m[k];
+}
+
+inline void World::set_fibre_angular_velocity(size_t f) {
+  const Mat3 R = fibres_.orientation[f].toRotationMatrix();
+  Vec3 body_L = R.transpose() * fibres_.angular_momentum_N_m_s[f];
+  if (!config_.resolve_fibre_spin) body_L.x() = 0;
+  fibres_.angular_velocity_rad_per_s[f] = R * body_L.cwiseProduct(fibre_geometry_.principal_inertia_kg_m2.cwiseInverse());
+}
+
+// > 0 when the body moved beyond half its own skin since the last rebuild (the list may miss a
+// pair); only the sign is used. Elements in squares (no square root per element): |dx|^2 -
+// (s/2)^2 > 0 iff |dx| > s/2; fibres in lengths. Which step rebuilds does not change the forces
+// (the list holds every pair within reach either way).
+inline double World::element_excess(size_t e) const {
+  const double half_skin = 0.5 * element_skin_m_[e];
+  return (elements_.position_m[e] - element_ref_m_[e]).squaredNorm() - half_skin * half_skin;
+}
+
+inline double World::fibre_excess(size_t f) const {
+  return fibre_displacement_bound_m(f, fibre_ref_m_[f], fibre_ref_q_[f]) - 0.5 * fibre_skin_m_[f];
+}
+
+void World::update_members() {
+  const long nf = long(fibres_.size());
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) place_members(size_t(f));
+}
+
+void World::update_fibre_angular_velocity() {
+  const long nf = long(fibres_.size());
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (long f = 0; f < nf; ++f) set_fibre_angular_velocity(size_t(f));
 }
 
 double World::fibre_displacement_bound_m(size_t f, const Vec3& x_ref, const Quat& q_ref) const {
@@ -259,79 +318,77 @@ double World::fibre_displacement_bound_m(size_t f, const Vec3& x_ref, const Quat
 
 bool World::needs_rebuild() const {
   if (rebuild_needed_) return true;
-  // > 0 when some body moved beyond half its own skin (the list may miss a pair); only the sign
-  // is used (elements in squared lengths, fibres in lengths).
   double excess = -1;
   const long ne = long(elements_.size()), nf = long(fibres_.size());
-  // Elements in squares (no square root per element): |dx|^2 - (s/2)^2 > 0 iff |dx| > s/2. Which
-  // step rebuilds does not change the forces (the list holds every pair within reach either way).
 #pragma omp parallel for reduction(max : excess) schedule(static) if (ne > kParallelMin)
-  for (long e = 0; e < ne; ++e) {
-    const double half_skin = 0.5 * element_skin_m_[e];
-    excess = std::max(excess, (elements_.position_m[e] - element_ref_m_[e]).squaredNorm() - half_skin * half_skin);
-  }
+  for (long e = 0; e < ne; ++e) excess = std::max(excess, element_excess(size_t(e)));
 #pragma omp parallel for reduction(max : excess) schedule(static) if (nf > kParallelMin)
-  for (long f = 0; f < nf; ++f)
-    excess = std::max(excess,
-                      fibre_displacement_bound_m(size_t(f), fibre_ref_m_[f], fibre_ref_q_[f]) - 0.5 * fibre_skin_m_[f]);
+  for (long f = 0; f < nf; ++f) excess = std::max(excess, fibre_excess(size_t(f)));
   return excess > 0;
 }
 
 void World::kick(double h) {
-  const long ne = long(elements_.size()), nf = long(fibres_.size());
-  auto& E = elements_;
-  pairs_->for_each_element(ne, [&](long e) {
-    if (E.fixed[e]) return;
-    E.velocity_m_per_s[e] += h / E.mass_kg[e] * E.force_N[e];
-    E.angular_velocity_rad_per_s[e] += h / E.inertia_kg_m2[e] * E.torque_N_m[e];
-  });
-  const double m_f = fibre_geometry_.mass_kg;
-  auto& F = fibres_;
-  const bool spin = config_.resolve_fibre_spin;
+  const long nf = long(fibres_.size());
+  pairs_->for_each_element(long(elements_.size()), [&](long e) { kick_element(size_t(e), h); });
 #pragma omp parallel for schedule(static) if (nf > kParallelMin)
-  for (long f = 0; f < nf; ++f) {
-    F.velocity_m_per_s[f] += h / m_f * F.force_N[f];
-    F.angular_momentum_N_m_s[f] += h * F.torque_N_m[f];
-    if (!spin) {
-      // Frozen spin: the axial angular momentum I_x w_x of a wire is negligible (I_x tiny), so
-      // L keeps no component along the shaft p; the axial torque goes into the constraint.
-      const Vec3 p = F.orientation[f] * Vec3::UnitX();
-      F.angular_momentum_N_m_s[f] -= p * p.dot(F.angular_momentum_N_m_s[f]);
-    }
-  }
+  for (long f = 0; f < nf; ++f) kick_fibre(size_t(f), h);
 }
 
-void World::drift(double h) {
-  const long ne = long(elements_.size()), nf = long(fibres_.size());
+// Between two force evaluations, in one pass over the bodies: the closing half kick of a step
+// with the finiteness test of its end state (close), then the opening half kick and the drift of
+// the next step with what its force evaluation needs of each body: the fibre members, the
+// angular velocity and the displacement test of the Verlet list (open). Per body these are the
+// operations of kick, check_finite, kick, drift, update_members, update_fibre_angular_velocity
+// and needs_rebuild, in that order (the same bits), in one fork/join instead of six loops. On
+// B1a a step takes 0.2 ms on one core, and at two threads each parallel loop cost about 5 us,
+// most of it moving data between the cores' caches; here each element stays with the thread
+// that evaluates its pairs (Pairs::owner_elements).
+World::BetweenForces World::between_forces(bool close, bool open) {
+  const double h = 0.5 * dt_s_, dt = dt_s_;
   auto& E = elements_;
-  pairs_->for_each_element(ne, [&](long e) {
-    if (!E.fixed[e]) E.position_m[e] += h * E.velocity_m_per_s[e];
-  });
-  auto& F = fibres_;
-  const Vec3 I = fibre_geometry_.principal_inertia_kg_m2;
-  const bool spin = config_.resolve_fibre_spin;
-  // Free-rotor splitting (Dullweber, Leimkuhler & McLachlan 1997, "NO_SQUISH"-type): exact
-  // rotations about single principal axes, y(h/2) z(h/2) x(h) z(h/2) y(h/2), with the fast
-  // axis (x, the shaft: I_x ~ 2e-4 I_y) in the middle. Symplectic and time-reversible: the
-  // world angular momentum is conserved exactly, the energy error stays bounded.
-  constexpr int kAxis[5] = {1, 2, 0, 2, 1};
-  constexpr double kFrac[5] = {0.5, 0.5, 1.0, 0.5, 0.5};
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
-  for (long f = 0; f < nf; ++f) {
-    F.position_m[f] += h * F.velocity_m_per_s[f];
-    Quat q = F.orientation[f];
-    const Vec3 L = F.angular_momentum_N_m_s[f];
-    for (int s = 0; s < 5; ++s) {
-      const int k = kAxis[s];
-      if (k == 0 && !spin) continue;  // axial spin frozen
-      const double body_L_k = (q.conjugate() * L)[k];
-      const double angle = kFrac[s] * h * body_L_k / I[k];
-      q = q * Quat(Eigen::AngleAxisd(angle, Vec3::Unit(k)));
+  const auto& F = fibres_;
+  const long ne = long(E.size()), nf = long(F.size());
+  const auto& owners = pairs_->owner_elements;
+  const int lists = int(owners.size());
+  double excess = -1, sum = 0;
+#pragma omp parallel reduction(max : excess) reduction(+ : sum) if (lists > 0 || ne > kParallelMin || nf > kParallelMin)
+  {
+    auto element = [&](size_t e) {
+      if (close) {
+        kick_element(e, h);
+        sum += E.position_m[e].sum() + E.velocity_m_per_s[e].sum() + E.force_N[e].sum();
+      }
+      if (open) {
+        kick_element(e, h);
+        if (!E.fixed[e]) E.position_m[e] += dt * E.velocity_m_per_s[e];
+        excess = std::max(excess, element_excess(e));
+      }
+    };
+    if (lists > 0) {
+      for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads())
+        for (const uint32_t e : owners[size_t(o)]) element(e);
+    } else {
+#pragma omp for schedule(static) nowait
+      for (long e = 0; e < ne; ++e) element(size_t(e));
     }
-    F.orientation[f] = q.normalized();
+#pragma omp for schedule(static) nowait
+    for (long fl = 0; fl < nf; ++fl) {
+      const size_t f = size_t(fl);
+      if (close) {
+        kick_fibre(f, h);
+        sum += F.position_m[f].sum() + F.velocity_m_per_s[f].sum() + F.force_N[f].sum() + F.torque_N_m[f].sum();
+      }
+      if (open) {
+        kick_fibre(f, h);
+        drift_fibre(f, dt);
+        place_members(f);
+        set_fibre_angular_velocity(f);
+        excess = std::max(excess, fibre_excess(f));
+      }
+    }
   }
+  return {excess, sum};
 }
-
 namespace {
 // Sum of every component. NaN and +-inf propagate through a sum (inf - inf is NaN), so a finite
 // sum proves every term finite; three accumulators keep the adds independent (no -ffast-math).
@@ -389,8 +446,12 @@ bool World::walls_moved_half_skin() const {
 
 void World::compute_forces() {
   update_fibre_angular_velocity();
+  finish_forces(needs_rebuild());
+}
+
+void World::finish_forces(bool moved_half_skin) {
   // A wall that moved half the skin may have come within reach of bodies not in the list.
-  if (needs_rebuild() || walls_moved_half_skin()) {
+  if (moved_half_skin || rebuild_needed_ || walls_moved_half_skin()) {
     rebuild();
     for (size_t w = 0; w < walls_.size(); ++w) wall_ref_m_[w] = walls_[w].displacement_m;
   }
@@ -399,33 +460,51 @@ void World::compute_forces() {
   forces_valid_ = true;
 }
 
+bool World::mortar_drag_on() const {
+  return config_.model == ContactModel::kSfrscc && config_.sfrscc.mortar_drag.viscosity_Pa_s > 0 &&
+         fibres_.size() > 0 && elements_.size() > 0;
+}
+
 void World::step(int n) {
   if (!(dt_s_ > 0)) set_time_step(stable_time_step_s());
-  for (int i = 0; i < n; ++i) {
-    if (!forces_valid_) {
-      update_members();
-      move_walls(time_s_);
-      compute_forces();
-    }
-    // Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Velocity-dependent forces
-    // (dashpots) see the half-step velocities.
-    kick(0.5 * dt_s_);
-    drift(dt_s_);
+  if (n <= 0) return;
+  if (!forces_valid_) {
     update_members();
-    move_walls(time_s_ + dt_s_);  // the walls at the time of the drifted positions
+    move_walls(time_s_);
     compute_forces();
-    kick(0.5 * dt_s_);
-    apply_mortar_drag(dt_s_);  // Lie splitting: contacts and gravity, then the mortar's drag
-    time_s_ += dt_s_;
-    ++step_count_;
-    check_finite();
+  }
+  // Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Velocity-dependent forces
+  // (dashpots) see the half-step velocities. A step's closing kick and the next step's opening
+  // kick and drift are one pass (between_forces); with the mortar's drag (Lie splitting:
+  // contacts and gravity, then the drag) the drag comes between them.
+  const bool drag = mortar_drag_on();
+  double excess = between_forces(false, true).excess;
+  for (int i = 0; i < n; ++i) {
+    const bool more = i + 1 < n;
+    move_walls(time_s_ + dt_s_);  // the walls at the time of the drifted positions
+    finish_forces(excess > 0);
+    if (drag) {
+      kick(0.5 * dt_s_);
+      apply_mortar_drag(dt_s_);
+      time_s_ += dt_s_;
+      ++step_count_;
+      check_finite();
+      if (more) excess = between_forces(false, true).excess;
+    } else {
+      time_s_ += dt_s_;
+      ++step_count_;
+      const BetweenForces b = between_forces(true, more);
+      // A non-finite end state: the scan names the first bad body (a body's own kick and drift
+      // keep a NaN or an inf, and make none in a finite body).
+      if (!std::isfinite(b.finite_sum)) check_finite();
+      excess = b.excess;
+    }
   }
 }
 
 void World::apply_mortar_drag(double h) {
-  if (config_.model != ContactModel::kSfrscc) return;
+  if (!mortar_drag_on()) return;
   const MortarDragParams& md = config_.sfrscc.mortar_drag;
-  if (!(md.viscosity_Pa_s > 0) || fibres_.size() == 0 || elements_.size() == 0) return;
   const auto& E = elements_;
   element_volume_m3_.resize(E.size());
   double d_sum = 0;

@@ -172,12 +172,31 @@ class World {
   void rebuild();
   void assign_owners(Pairs& P, const Pairs& prev, int threads) const;
   void compute_forces();
+  // The force evaluation after the bodies moved: a rebuild first if a body moved half its skin
+  // (moved_half_skin), bodies were added, or a wall moved half the skin.
+  void finish_forces(bool moved_half_skin);
   void evaluate_pairs();
   void gather_forces();
   void kick(double h);
+  // Per-body pieces of the step (world.cc): one body's kick over h, fibre drift over h, member
+  // positions, angular velocity from L, and its displacement test (> 0: rebuild).
+  void kick_element(size_t e, double h);
+  void kick_fibre(size_t f, double h);
+  void drift_fibre(size_t f, double h);
+  void place_members(size_t f);
+  void set_fibre_angular_velocity(size_t f);
+  double element_excess(size_t e) const;
+  double fibre_excess(size_t f) const;
+  // Between two force evaluations: the closing half kick of a step and its finiteness sum
+  // (close), the opening half kick and drift of the next step (open); one pass per body.
+  struct BetweenForces {
+    double excess;      // > 0: some body moved half its skin (rebuild)
+    double finite_sum;  // sum of the checked state (closing): finite iff every value is
+  };
+  BetweenForces between_forces(bool close, bool open);
+  bool mortar_drag_on() const;
   // The mortar's drag on the fibres over h (core/mortar.h), after the Verlet step.
   void apply_mortar_drag(double h);
-  void drift(double h);
   double element_interaction_radius(uint32_t e) const;
   void check_finite() const;
   // Poses of the moving walls at time t; true when one moved more than half the skin since
