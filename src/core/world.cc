@@ -344,6 +344,21 @@ void World::kick(double h) {
 // most of it moving data between the cores' caches; here each element stays with the thread
 // that evaluates its pairs (Pairs::owner_elements).
 World::BetweenForces World::between_forces(bool close, bool open) {
+  const long ne = long(elements_.size()), nf = long(fibres_.size());
+  double excess = -1, sum = 0;
+#pragma omp parallel reduction(max : excess) reduction(+ : sum) \
+    if (!pairs_->owner_elements.empty() || ne > kParallelMin || nf > kParallelMin)
+  {
+    const BetweenForces b = between_on_team(close, open);
+    excess = b.excess;
+    sum = b.finite_sum;
+  }
+  return {excess, sum};
+}
+
+// Called by every thread of a team: this thread's share (its owners' elements, a static share of
+// the fibres), without a barrier at the end; returns the thread's partial excess and sum.
+World::BetweenForces World::between_on_team(bool close, bool open) {
   const double h = 0.5 * dt_s_, dt = dt_s_;
   auto& E = elements_;
   const auto& F = fibres_;
@@ -351,44 +366,42 @@ World::BetweenForces World::between_forces(bool close, bool open) {
   const auto& owners = pairs_->owner_elements;
   const int lists = int(owners.size());
   double excess = -1, sum = 0;
-#pragma omp parallel reduction(max : excess) reduction(+ : sum) if (lists > 0 || ne > kParallelMin || nf > kParallelMin)
-  {
-    auto element = [&](size_t e) {
-      if (close) {
-        kick_element(e, h);
-        sum += E.position_m[e].sum() + E.velocity_m_per_s[e].sum() + E.force_N[e].sum();
-      }
-      if (open) {
-        kick_element(e, h);
-        if (!E.fixed[e]) E.position_m[e] += dt * E.velocity_m_per_s[e];
-        excess = std::max(excess, element_excess(e));
-      }
-    };
-    if (lists > 0) {
-      for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads())
-        for (const uint32_t e : owners[size_t(o)]) element(e);
-    } else {
-#pragma omp for schedule(static) nowait
-      for (long e = 0; e < ne; ++e) element(size_t(e));
+  auto element = [&](size_t e) {
+    if (close) {
+      kick_element(e, h);
+      sum += E.position_m[e].sum() + E.velocity_m_per_s[e].sum() + E.force_N[e].sum();
     }
+    if (open) {
+      kick_element(e, h);
+      if (!E.fixed[e]) E.position_m[e] += dt * E.velocity_m_per_s[e];
+      excess = std::max(excess, element_excess(e));
+    }
+  };
+  if (lists > 0) {
+    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads())
+      for (const uint32_t e : owners[size_t(o)]) element(e);
+  } else {
 #pragma omp for schedule(static) nowait
-    for (long fl = 0; fl < nf; ++fl) {
-      const size_t f = size_t(fl);
-      if (close) {
-        kick_fibre(f, h);
-        sum += F.position_m[f].sum() + F.velocity_m_per_s[f].sum() + F.force_N[f].sum() + F.torque_N_m[f].sum();
-      }
-      if (open) {
-        kick_fibre(f, h);
-        drift_fibre(f, dt);
-        place_members(f);
-        set_fibre_angular_velocity(f);
-        excess = std::max(excess, fibre_excess(f));
-      }
+    for (long e = 0; e < ne; ++e) element(size_t(e));
+  }
+#pragma omp for schedule(static) nowait
+  for (long fl = 0; fl < nf; ++fl) {
+    const size_t f = size_t(fl);
+    if (close) {
+      kick_fibre(f, h);
+      sum += F.position_m[f].sum() + F.velocity_m_per_s[f].sum() + F.force_N[f].sum() + F.torque_N_m[f].sum();
+    }
+    if (open) {
+      kick_fibre(f, h);
+      drift_fibre(f, dt);
+      place_members(f);
+      set_fibre_angular_velocity(f);
+      excess = std::max(excess, fibre_excess(f));
     }
   }
   return {excess, sum};
 }
+
 namespace {
 // Sum of every component. NaN and +-inf propagate through a sum (inf - inf is NaN), so a finite
 // sum proves every term finite; three accumulators keep the adds independent (no -ffast-math).
@@ -475,31 +488,90 @@ void World::step(int n) {
   }
   // Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Velocity-dependent forces
   // (dashpots) see the half-step velocities. A step's closing kick and the next step's opening
-  // kick and drift are one pass (between_forces); with the mortar's drag (Lie splitting:
-  // contacts and gravity, then the drag) the drag comes between them.
-  const bool drag = mortar_drag_on();
+  // kick and drift are one pass (between_forces).
   double excess = between_forces(false, true).excess;
-  for (int i = 0; i < n; ++i) {
-    const bool more = i + 1 < n;
+  for (int i = 0; i < n;) {
     move_walls(time_s_ + dt_s_);  // the walls at the time of the drifted positions
-    finish_forces(excess > 0);
-    if (drag) {
+    if (mortar_drag_on()) {
+      // Lie splitting: contacts and gravity, then the mortar's drag (on the whole arrays).
+      finish_forces(excess > 0);
       kick(0.5 * dt_s_);
       apply_mortar_drag(dt_s_);
       time_s_ += dt_s_;
       ++step_count_;
       check_finite();
-      if (more) excess = between_forces(false, true).excess;
-    } else {
-      time_s_ += dt_s_;
-      ++step_count_;
-      const BetweenForces b = between_forces(true, more);
-      // A non-finite end state: the scan names the first bad body (a body's own kick and drift
-      // keep a NaN or an inf, and make none in a finite body).
-      if (!std::isfinite(b.finite_sum)) check_finite();
-      excess = b.excess;
+      if (++i < n) excess = between_forces(false, true).excess;
+      continue;
+    }
+    if (excess > 0 || rebuild_needed_ || walls_moved_half_skin()) {
+      rebuild();
+      for (size_t w = 0; w < walls_.size(); ++w) wall_ref_m_[w] = walls_[w].displacement_m;
+    }
+    const Team t = run_team(n - i);
+    i += t.steps;
+    excess = t.excess;
+    if (!std::isfinite(t.finite_sum)) check_finite();  // names the first bad body, throws
+  }
+}
+
+// Steps on one team of threads, from the force evaluation of a step (the list is valid) until a
+// rebuild is due or `steps` steps are done: the pairs and the forces (Pairs::owner_pairs, the
+// boundary rows, the fibre sums), then the closing kick of the step and the opening kick and
+// drift of the next (between_on_team), then one barrier at which every thread reads every
+// thread's partial results and so takes the same decision. One fork/join per Verlet list
+// instead of two per step: two barriers per step without fibres (the pair loop's and this one),
+// four with them. Each body is still computed by the same operations in the same order, so the
+// bits do not depend on the thread count, nor on how the steps are split into teams.
+World::Team World::run_team(int steps) {
+  size_member_sums();
+  struct alignas(64) Slot {  // a cache line per thread
+    double excess, finite_sum;
+    size_t active;
+  };
+  std::vector<Slot> slots(size_t(std::max(1, omp_get_max_threads())));
+  Team result{0, -1, 0};
+  const bool fibres = fibres_.size() > 0;
+  // A team of one without owners: pairs_on_team then evaluates the whole list on thread 0 and
+  // has no barrier after it.
+#pragma omp parallel if (!pairs_->owner_pairs.empty())
+  {
+    const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+    for (int k = 1;; ++k) {
+      const size_t active = pairs_on_team();
+      if (fibres) {
+#pragma omp barrier
+        fibre_sums_on_team();  // ends with a barrier: the fibre kicks below read every sum
+      }
+      const bool more = k < steps;
+      const BetweenForces b = between_on_team(true, more);
+      slots[size_t(tid)] = {b.excess, b.finite_sum, active};
+      if (tid == 0) {
+        time_s_ += dt_s_;
+        ++step_count_;
+        if (more) move_walls(time_s_ + dt_s_);
+      }
+#pragma omp barrier
+      double excess = -1, sum = 0;
+      for (int t = 0; t < nth; ++t) {
+        excess = std::max(excess, slots[size_t(t)].excess);
+        sum += slots[size_t(t)].finite_sum;
+      }
+      // The slots are written again only after the next step's pair-loop barrier, when every
+      // thread has read them.
+      if (!more || !std::isfinite(sum) || excess > 0 || walls_moved_half_skin()) {
+        if (tid == 0) {
+          result = {k, excess, sum};
+          size_t contacts = 0;
+          for (int t = 0; t < nth; ++t) contacts += slots[size_t(t)].active;
+          stats_.contacts = contacts;
+        }
+        break;
+      }
     }
   }
+  stats_.pairs = pairs_->size();
+  forces_valid_ = true;
+  return result;
 }
 
 void World::apply_mortar_drag(double h) {

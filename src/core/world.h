@@ -194,6 +194,18 @@ class World {
     double finite_sum;  // sum of the checked state (closing): finite iff every value is
   };
   BetweenForces between_forces(bool close, bool open);
+  BetweenForces between_on_team(bool close, bool open);
+  // Steps run by one team of threads (World::run_team): how many, and the last pass's results.
+  struct Team {
+    int steps;
+    double excess, finite_sum;
+  };
+  Team run_team(int steps);
+  // Pieces of the force evaluation called by every thread of a team (orphaned worksharing):
+  // the pair loop with the boundary rows (returns the thread's active pairs), the fibre sums.
+  size_t pairs_on_team();
+  void fibre_sums_on_team();
+  void size_member_sums();
   bool mortar_drag_on() const;
   // The mortar's drag on the fibres over h (core/mortar.h), after the Verlet step.
   void apply_mortar_drag(double h);

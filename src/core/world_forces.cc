@@ -50,6 +50,7 @@ PairClass classify(uint32_t a, uint32_t b) {
 void World::assign_owners(Pairs& P, const Pairs& prev, int threads) const {
   P.owner_pairs.clear();
   P.owner_elements.clear();
+  P.owner_boundary_elements.clear();
   P.owner_axis = -1;
   P.owner_cut_m.clear();
   P.owner_work.clear();
@@ -154,9 +155,13 @@ void World::assign_owners(Pairs& P, const Pairs& prev, int threads) const {
     P.owner_pairs[best_owner[sa]].push_back(uint32_t(p));
   }
   P.owner_elements.assign(size_t(T), {});
+  P.owner_boundary_elements.assign(size_t(T), {});
   for (size_t e = 0; e < ne; ++e) {
     P.owner_elements[best_owner[e]].push_back(uint32_t(e));
-    if (best_boundary[e]) P.boundary_elements.push_back(uint32_t(e));
+    if (best_boundary[e]) {
+      P.boundary_elements.push_back(uint32_t(e));
+      P.owner_boundary_elements[best_owner[e]].push_back(uint32_t(e));
+    }
   }
   for (size_t s = 0; s < ns; ++s)
     if (best_boundary[ne + s]) P.boundary_members.push_back(uint32_t(s));
@@ -394,7 +399,26 @@ void World::rebuild() {
   ++stats_.rebuilds;
 }
 
+// The member sums are sized before any team runs (the team below only writes their elements).
+void World::size_member_sums() {
+  const size_t nm = fibres_.size() * fibre_geometry_.member_m.size();
+  pairs_->member_force_N.resize(nm);
+  pairs_->member_torque_N_m.resize(nm);
+  pairs_->member_touched.resize(nm);
+}
+
 void World::evaluate_pairs() {
+  size_member_sums();
+  size_t active_count = 0;
+#pragma omp parallel reduction(+ : active_count) if (!pairs_->owner_pairs.empty())
+  active_count += pairs_on_team();
+  stats_.pairs = pairs_->size();
+  stats_.contacts = active_count;
+}
+
+// Called by every thread of a team (a team of one without owners): the orphaned worksharing and
+// barriers below bind to it. Returns the thread's count of active pairs.
+size_t World::pairs_on_team() {
   Pairs& P = *pairs_;
   const long np = long(P.size());
   const size_t M = fibre_geometry_.member_m.size();
@@ -454,15 +478,11 @@ void World::evaluate_pairs() {
     return any;
   };
   const long ne = long(E.size()), nm = long(F.size() * M);
-  P.member_force_N.resize(size_t(nm));
-  P.member_torque_N_m.resize(size_t(nm));
-  P.member_touched.resize(size_t(nm));
   const Vec3 g = config_.gravity_m_per_s2;
   // Owners (Pairs::owner_pairs): list o is evaluated by thread o; a thread with several lists
   // (fewer threads than owners) takes them in turn. A list's cost is balanced at the rebuild.
   const bool split = !P.owner_pairs.empty();
   size_t active_count = 0;
-#pragma omp parallel reduction(+ : active_count) if (split)
   {
     // Sums start as the gather's: gravity on an element, zero (at first touch) on a member. Each
     // thread starts its own elements' sums, the only ones it adds to before the barrier below
@@ -655,17 +675,17 @@ void World::evaluate_pairs() {
       P.owner_seconds[size_t(o)] += omp_get_wtime() - start_s;
     }
     if (split) {
-      // The boundary spheres, once every pair is evaluated: their rows in pair order (the end of
-      // the region waits for them).
+      // The boundary spheres, once every pair is evaluated: their rows in pair order. Each
+      // owner gathers its own elements, so that its kick can follow without a barrier; the
+      // members are shared out (the fibre sums wait for them).
 #pragma omp barrier
-#pragma omp for schedule(static) nowait
-      for (size_t i = 0; i < P.boundary_elements.size(); ++i) {
-        const uint32_t e = P.boundary_elements[i];
-        Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
-        add_row(P.element_offset, P.element_entry, e, f, t);
-        elements_.force_N[e] = f;
-        elements_.torque_N_m[e] = t;
-      }
+      for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads())
+        for (const uint32_t e : P.owner_boundary_elements[size_t(o)]) {
+          Vec3 f = E.mass_kg[e] * g, t = Vec3::Zero();
+          add_row(P.element_offset, P.element_entry, e, f, t);
+          elements_.force_N[e] = f;
+          elements_.torque_N_m[e] = t;
+        }
 #pragma omp for schedule(static) nowait
       for (size_t i = 0; i < P.boundary_members.size(); ++i) {
         const uint32_t s = P.boundary_members[i];
@@ -676,11 +696,16 @@ void World::evaluate_pairs() {
       }
     }
   }
-  stats_.pairs = P.size();
-  stats_.contacts = active_count;
+  return active_count;
 }
 
 void World::gather_forces() {
+#pragma omp parallel if (long(fibres_.size()) > kParallelMin)
+  fibre_sums_on_team();
+}
+
+// Called by every thread of a team; ends with the team's barrier (the fibre loop's).
+void World::fibre_sums_on_team() {
   const Pairs& P = *pairs_;
   auto& F = fibres_;
   const long nf = long(F.size());
@@ -690,7 +715,7 @@ void World::gather_forces() {
   // Per fibre: the members' sums (force, and torque about the centroid), member by member.
   // Dynamic chunks of 32 fibres: the fibres' contact counts differ (those in the bulk against
   // those still falling); in halves, the two threads' shares of a C3 cast differed by a third.
-#pragma omp parallel for schedule(dynamic, 32) if (nf > kParallelMin)
+#pragma omp for schedule(dynamic, 32)
   for (long fi = 0; fi < nf; ++fi) {
     Vec3 f = m_f * g, t = Vec3::Zero();
     const Vec3 X = F.position_m[fi];

@@ -40,6 +40,7 @@ struct World::Pairs {
   // The elements of each owner, ascending: the kick and the drift move each element on the
   // thread that evaluates its pairs, so that its data stay in that core's cache.
   std::vector<std::vector<uint32_t>> owner_elements;
+  std::vector<std::vector<uint32_t>> owner_boundary_elements;  // of those, the boundary ones
   // The cut (axis, owner_cut_m: the T - 1 slab boundaries), the estimated work of each owner,
   // and the seconds its pair loop took since: the next rebuild's cut corrects the work model by
   // the measured cost per unit of work (World::assign_owners).
