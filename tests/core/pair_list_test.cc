@@ -84,7 +84,9 @@ struct DropRun {
 
 // Elements and hooked fibres dropped from a column into an open mould: a fast stream (up to
 // ~1.5 m/s at the floor) and bodies at rest on the floor, the case the per-body skin is for.
-DropRun drop(double skin_min_m, double skin_max_m, double margin_skins = WorldConfig{}.broad_phase_margin_skins) {
+// 1,000 steps in calls of World::step(steps_per_call).
+DropRun drop(double skin_min_m, double skin_max_m, double margin_skins = WorldConfig{}.broad_phase_margin_skins,
+             int steps_per_call = 25) {
   MixDesign mix;
   ElementGradation g = ElementGradation::from_mix(mix, 2.5e-3);
   g.fractions.erase(g.fractions.begin());  // sand-sized elements only
@@ -109,8 +111,8 @@ DropRun drop(double skin_min_m, double skin_max_m, double margin_skins = WorldCo
     w.add_fibre(pose.position_m, pose.orientation, v0);
   w.set_time_step(w.stable_time_step_s());
   DropRun r;
-  for (int i = 0; i < 40; ++i) {
-    w.step(25);
+  for (int i = 0; i < 1000 / steps_per_call; ++i) {
+    w.step(steps_per_call);
     r.max_pairs = std::max(r.max_pairs, w.stats().pairs);
     r.max_boundary = std::max(r.max_boundary, w.stats().boundary_spheres);
   }
@@ -169,6 +171,28 @@ TEST(PairList, TrajectoriesDoNotDependOnTheThreadCount) {
   EXPECT_GT(three.max_boundary, two.max_boundary / 2);
   expect_same_trajectories(one, two);
   expect_same_trajectories(one, three);
+}
+
+// World::step(n) runs its steps on one team of threads until a rebuild is due (World::run_team),
+// carrying the fused end of one step and start of the next across steps and lists. How the
+// steps are split into calls must change nothing: one call of 1,000 steps, calls of 25 and
+// calls of one give the same bits, rebuilds and contact count, at two threads (owners, boundary
+// rows, the barrier's decision) and at one.
+TEST(PairList, TrajectoriesDoNotDependOnTheStepsPerCall) {
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const DropRun whole = drop(0.5e-3, 5e-3, 3.0, 1000);
+    const DropRun some = drop(0.5e-3, 5e-3, 3.0, 25);
+    const DropRun single = drop(0.5e-3, 5e-3, 3.0, 1);
+    ASSERT_GT(whole.stats.contacts, 10u);
+    ASSERT_GT(whole.stats.rebuilds, 5u);
+    for (const DropRun* r : {&some, &single}) {
+      EXPECT_EQ(r->stats.rebuilds, whole.stats.rebuilds) << threads << " threads";
+      EXPECT_EQ(r->stats.contacts, whole.stats.contacts) << threads << " threads";
+      expect_same_trajectories(whole, *r);
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
 }
 
 // The broad phase's margin changes how often its tree is queried, never the Verlet list (its
