@@ -33,7 +33,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 # machine. (Session 4, before the one-thread scatter: 4 / 7 / 10.)
 declare -A EST_CAST_MIN=([c1]=3 [c2]=5 [c3]=7)
 EST_CAST_MIN_OTHER=30   # a mix not in the table
-EST_SLUMP_MIN=14        # 3 slump runs of 8-10 min on one core each (session 4, to a stopped flow), beside the casts
+EST_SLUMP_MIN=18        # 4 slump runs of 5-10 min on one core each (sessions 4 and 8, to a stopped flow), beside the casts
 EST_TESTS_MIN=3         # the core + analysis suites
 
 out="$SFRSCC_SRC/tests/validation"
@@ -102,10 +102,11 @@ if [[ $skip_tests -eq 0 ]]; then
   [[ $rc -eq 0 ]] || sfrscc_log "a. some tests failed (exit $rc): see $out/ctest.log"
 fi
 
-# b. Slump flow: each run of slump.sh (the reference, tau0 = 35 and 80 Pa) is a job of the pool
-# below, beside the casts (one core each; run one after the other they left a core idle for
-# half an hour). A run is skipped when it has its slump.json; an interrupted one starts over.
-slump_runs=(reference tau0_35 tau0_80)
+# b. Slump flow: each run of slump.sh (the reference, tau0 = 35 and 80 Pa, and 2 Pa: how low the
+# reading goes with almost no paste yield stress, the floor set by the element size) is a job of
+# the pool below, beside the casts (one core each; run one after the other they left a core idle
+# for half an hour). A run is skipped when it has its slump.json; an interrupted one starts over.
+slump_runs=(reference tau0_35 tau0_80 tau0_2)
 slump_todo=()
 if [[ $skip_slump -eq 0 ]]; then
   for r in "${slump_runs[@]}"; do [[ -f "$runs/slump/$r/slump.json" ]] || slump_todo+=("$r"); done
@@ -172,7 +173,7 @@ launch() {
   logf[$pid]="$log"
   start[$pid]=$(date +%s)
 }
-# The slump runs first: the report needs all three, and each is a single process on one core.
+# The slump runs first: the report needs them all, and each is a single process on one core.
 mkdir -p "$runs/slump"
 for r in "${slump_todo[@]}"; do
   if [[ "$r" == reference ]]; then sargs=(--only reference); else sargs=(--only sweep --tau0 "${r#tau0_}"); fi
