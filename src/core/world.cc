@@ -462,12 +462,15 @@ void World::compute_forces() {
   finish_forces(needs_rebuild());
 }
 
-void World::finish_forces(bool moved_half_skin) {
+void World::rebuild_if_due(bool moved_half_skin) {
   // A wall that moved half the skin may have come within reach of bodies not in the list.
-  if (moved_half_skin || rebuild_needed_ || walls_moved_half_skin()) {
-    rebuild();
-    for (size_t w = 0; w < walls_.size(); ++w) wall_ref_m_[w] = walls_[w].displacement_m;
-  }
+  if (!(moved_half_skin || rebuild_needed_ || walls_moved_half_skin())) return;
+  rebuild();
+  for (size_t w = 0; w < walls_.size(); ++w) wall_ref_m_[w] = walls_[w].displacement_m;
+}
+
+void World::finish_forces(bool moved_half_skin) {
+  rebuild_if_due(moved_half_skin);
   evaluate_pairs();
   gather_forces();
   forces_valid_ = true;
@@ -503,10 +506,7 @@ void World::step(int n) {
       if (++i < n) excess = between_forces(false, true).excess;
       continue;
     }
-    if (excess > 0 || rebuild_needed_ || walls_moved_half_skin()) {
-      rebuild();
-      for (size_t w = 0; w < walls_.size(); ++w) wall_ref_m_[w] = walls_[w].displacement_m;
-    }
+    rebuild_if_due(excess > 0);
     const Team t = run_team(n - i);
     i += t.steps;
     excess = t.excess;

@@ -172,8 +172,9 @@ class World {
   void rebuild();
   void assign_owners(Pairs& P, const Pairs& prev, int threads) const;
   void compute_forces();
-  // The force evaluation after the bodies moved: a rebuild first if a body moved half its skin
-  // (moved_half_skin), bodies were added, or a wall moved half the skin.
+  // The Verlet rebuild, if a body moved half its skin (moved_half_skin), bodies were added, or a
+  // wall moved half the skin; then (finish_forces) the force evaluation.
+  void rebuild_if_due(bool moved_half_skin);
   void finish_forces(bool moved_half_skin);
   void evaluate_pairs();
   void gather_forces();
