@@ -1,5 +1,6 @@
 // Bad input is refused with a message that names the value and the allowed range.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "core/mix.h"
 #include "core/world.h"
@@ -55,6 +56,30 @@ TEST(InputErrors, NonFiniteStateStopsWithDiagnostic) {
   w.elements().velocity_m_per_s[0].x() = std::nan("");
   const std::string msg = message_of([&] { w.step(1); });
   EXPECT_NE(msg.find("non-finite state of element 0"), std::string::npos) << msg;
+}
+
+// The same in a bed large enough for the threads' owners (World::run_team): the team stops at
+// the end of the step whose state went bad, not at the end of its list or of the call, at one
+// thread and at two.
+TEST(InputErrors, NonFiniteStateStopsTheTeamAtThatStep) {
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    World w(WorldConfig{});
+    w.set_walls(open_box_walls(Vec3(0.11, 0.11, 0.2)));
+    for (int k = 0; k < 4; ++k)
+      for (int j = 0; j < 10; ++j)
+        for (int i = 0; i < 10; ++i)
+          w.add_element(Vec3(0.0055 + 0.011 * i, 0.0055 + 0.011 * j, 0.006 + 0.011 * k), 3e-3, 6e-3, 2e-3);
+    w.set_time_step(1e-5);
+    w.step(20);
+    ASSERT_GT(w.stats().pairs, 256u) << "too few pairs for owners";
+    w.elements().velocity_m_per_s[200].x() = std::nan("");
+    const std::string msg = message_of([&] { w.step(50); });
+    EXPECT_NE(msg.find("non-finite state of element"), std::string::npos) << threads << " threads: " << msg;
+    EXPECT_NE(msg.find("at step 21 "), std::string::npos) << threads << " threads: " << msg;
+    EXPECT_EQ(w.step_count(), 21) << threads << " threads";
+  }
+  omp_set_num_threads(omp_get_num_procs());
 }
 
 }  // namespace
