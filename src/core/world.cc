@@ -219,8 +219,8 @@ void World::set_time_step(double dt_s) {
 Vec3 World::fibre_direction(uint32_t f) const { return fibres_.orientation[f] * Vec3::UnitX(); }
 
 // Per-body pieces of the time step. The whole-array loops below (a step that starts by
-// evaluating the forces, a restart, the mortar-drag path) and the fused pass between two force
-// evaluations (between_forces) run the same operations on each body, so both give the same bits.
+// evaluating the forces, a restart) and the fused pass between two force evaluations
+// (between_forces) run the same operations on each body, so both give the same bits.
 inline void World::kick_element(size_t e, double h) {
   auto& E = elements_;
   if (E.fixed[e]) return;
@@ -327,22 +327,14 @@ bool World::needs_rebuild() const {
   return excess > 0;
 }
 
-void World::kick(double h) {
-  const long nf = long(fibres_.size());
-  pairs_->for_each_element(long(elements_.size()), [&](long e) { kick_element(size_t(e), h); });
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
-  for (long f = 0; f < nf; ++f) kick_fibre(size_t(f), h);
-}
-
 // Between two force evaluations, in one pass over the bodies: the closing half kick of a step
 // with the finiteness test of its end state (close), then the opening half kick and the drift of
 // the next step with what its force evaluation needs of each body: the fibre members, the
 // angular velocity and the displacement test of the Verlet list (open). Per body these are the
-// operations of kick, check_finite, kick, drift, update_members, update_fibre_angular_velocity
-// and needs_rebuild, in that order (the same bits), in one fork/join instead of six loops. On
-// B1a a step takes 0.2 ms on one core, and at two threads each parallel loop cost about 5 us,
-// most of it moving data between the cores' caches; here each element stays with the thread
-// that evaluates its pairs (Pairs::owner_elements).
+// operations of the former loops (kick, finiteness check, kick, drift, members, angular velocity,
+// displacement test), in that order (the same bits), in one fork/join instead of six loops. On
+// B1a a step takes 0.2 ms on one core, and at two threads each parallel loop cost about 5 us;
+// here each element stays with the thread that evaluates its pairs (Pairs::for_own_elements).
 World::BetweenForces World::between_forces(bool close, bool open) {
   const long ne = long(elements_.size()), nf = long(fibres_.size());
   double excess = -1, sum = 0;
@@ -363,10 +355,8 @@ World::BetweenForces World::between_on_team(bool close, bool open) {
   auto& E = elements_;
   const auto& F = fibres_;
   const long ne = long(E.size()), nf = long(F.size());
-  const auto& owners = pairs_->owner_elements;
-  const int lists = int(owners.size());
   double excess = -1, sum = 0;
-  auto element = [&](size_t e) {
+  pairs_->for_own_elements(ne, [&](size_t e) {
     if (close) {
       kick_element(e, h);
       sum += E.position_m[e].sum() + E.velocity_m_per_s[e].sum() + E.force_N[e].sum();
@@ -376,14 +366,7 @@ World::BetweenForces World::between_on_team(bool close, bool open) {
       if (!E.fixed[e]) E.position_m[e] += dt * E.velocity_m_per_s[e];
       excess = std::max(excess, element_excess(e));
     }
-  };
-  if (lists > 0) {
-    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads())
-      for (const uint32_t e : owners[size_t(o)]) element(e);
-  } else {
-#pragma omp for schedule(static) nowait
-    for (long e = 0; e < ne; ++e) element(size_t(e));
-  }
+  });
 #pragma omp for schedule(static) nowait
   for (long fl = 0; fl < nf; ++fl) {
     const size_t f = size_t(fl);
@@ -498,8 +481,8 @@ void World::step(int n) {
     if (mortar_drag_on()) {
       // Lie splitting: contacts and gravity, then the mortar's drag (on the whole arrays).
       finish_forces(excess > 0);
-      kick(0.5 * dt_s_);
-      apply_mortar_drag(dt_s_);
+      between_forces(true, false);  // the closing half kick (its finiteness sum is not used:
+      apply_mortar_drag(dt_s_);     // the state is checked after the drag)
       time_s_ += dt_s_;
       ++step_count_;
       check_finite();

@@ -178,7 +178,6 @@ class World {
   void finish_forces(bool moved_half_skin);
   void evaluate_pairs();
   void gather_forces();
-  void kick(double h);
   // Per-body pieces of the step (world.cc): one body's kick over h, fibre drift over h, member
   // positions, angular velocity from L, and its displacement test (> 0: rebuild).
   void kick_element(size_t e, double h);

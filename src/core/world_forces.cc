@@ -489,16 +489,10 @@ size_t World::pairs_on_team() {
     // (a boundary element's sum is started again in its gather), so no barrier is needed here;
     // the members are cleared in halves, and waited for.
     const int lists = split ? int(P.owner_pairs.size()) : 1;
-    for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads()) {
-      auto start_sum = [&](long e) {
-        elements_.force_N[e] = E.mass_kg[e] * g;
-        elements_.torque_N_m[e] = Vec3::Zero();
-      };
-      if (split)
-        for (const uint32_t e : P.owner_elements[size_t(o)]) start_sum(long(e));
-      else
-        for (long e = 0; e < ne; ++e) start_sum(e);
-    }
+    P.for_own_elements(ne, [&](size_t e) {
+      elements_.force_N[e] = E.mass_kg[e] * g;
+      elements_.torque_N_m[e] = Vec3::Zero();
+    });
     if (nm > 0) {
 #pragma omp for schedule(static)
       for (long s = 0; s < nm; ++s) P.member_touched[s] = 0;

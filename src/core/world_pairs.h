@@ -53,19 +53,19 @@ struct World::Pairs {
 
   size_t size() const { return key.size(); }
 
-  // body(e) for every element, on the owners' threads when there are owners (any order: the
-  // calls are independent), else in static halves.
+  // Called by every thread of a team: body(e) for this thread's elements, those of its owners
+  // (so that an element's data stay in the cache of the core that evaluates its pairs), or a
+  // static share of all ne elements when there are no owners. No barrier at the end.
   template <class Body>
-  void for_each_element(long ne, Body&& body) const {
+  void for_own_elements(long ne, Body&& body) const {
     if (owner_elements.empty()) {
-#pragma omp parallel for schedule(static) if (ne > kParallelMin)
-      for (long e = 0; e < ne; ++e) body(e);
+#pragma omp for schedule(static) nowait
+      for (long e = 0; e < ne; ++e) body(size_t(e));
       return;
     }
     const int lists = int(owner_elements.size());
-#pragma omp parallel
     for (int o = omp_get_thread_num(); o < lists; o += omp_get_num_threads())
-      for (const uint32_t e : owner_elements[size_t(o)]) body(long(e));
+      for (const uint32_t e : owner_elements[size_t(o)]) body(size_t(e));
   }
   void resize(size_t n) {
     key.resize(n);
