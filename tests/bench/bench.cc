@@ -78,7 +78,8 @@ struct Options {
   double margin_skins = -1;  // WorldConfig::broad_phase_margin_skins unless given
 };
 
-double parse_double(const std::string& flag, const char* text, double min_value);
+// A number > min_value (>= with or_equal), else usage().
+double parse_double(const std::string& flag, const char* text, double min_value, bool or_equal = false);
 
 // The skin options applied to a case's configuration (before its world is made).
 void apply_skin(const Options& o, WorldConfig& cfg) {
@@ -141,11 +142,11 @@ long parse_long(const std::string& flag, const char* text, long min_value) {
   return v;
 }
 
-double parse_double(const std::string& flag, const char* text, double min_value) {
+double parse_double(const std::string& flag, const char* text, double min_value, bool or_equal) {
   char* end = nullptr;
   const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v > min_value))
-    usage(flag + " wants a number > " + std::to_string(min_value) + ", got '" + text + "'");
+  if (end == text || *end != '\0' || !(v > min_value || (or_equal && v == min_value)))
+    usage(flag + " wants a number " + (or_equal ? ">= " : "> ") + std::to_string(min_value) + ", got '" + text + "'");
   return v;
 }
 
@@ -172,12 +173,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--thermo") o.thermo_every = parse_long(a, value(), 1);
     else if (a == "--skin") o.skin_mm = parse_double(a, value(), 0.0);
     else if (a == "--skin-max") o.skin_max_mm = parse_double(a, value(), 0.0);
-    else if (a == "--broad-phase-margin") {
-      const char* text = value();
-      char* end = nullptr;
-      o.margin_skins = std::strtod(text, &end);
-      if (end == text || *end != '\0' || !(o.margin_skins >= 0)) usage(a + " wants a number >= 0, got '" + text + "'");
-    }
+    else if (a == "--broad-phase-margin") o.margin_skins = parse_double(a, value(), 0.0, true);
     else if (a == "--help" || a == "-h") usage("help");
     else usage("unknown option '" + a + "'");
   }
