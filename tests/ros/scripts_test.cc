@@ -165,8 +165,8 @@ class ScriptsTest : public ::testing::Test {
   std::vector<std::string> env(const std::map<std::string, std::string>& extra = {}) const {
     return script_env(tmp_ / "ros_home", extra);
   }
-  pid_t cast_sh(const fs::path& out, const fs::path& log) const {
-    return spawn({"/bin/bash", kScripts + "cast.sh", "quick", "--record", "--out", out.string(), "--threads", "1"}, env(), log);
+  pid_t cast_sh(const fs::path& out, const fs::path& log, const std::string& scenario = "quick") const {
+    return spawn({"/bin/bash", kScripts + "cast.sh", scenario, "--record", "--out", out.string(), "--threads", "1"}, env(), log);
   }
   // Waits for cast.sh's node to be under way (its first log line, and the cast file it creates
   // once the cast starts); false if it never came.
@@ -289,10 +289,21 @@ TEST_F(ScriptsTest, RecordedCastHasEveryTopicAndRendersLikeTheCastFile) {
 // with its restart state (and no final state: the cast was cut), no process left behind.
 void ScriptsTest::interrupt(bool whole_group) {
   const fs::path out = tmp_ / "out", log = tmp_ / "cast.log";
-  Script cast{cast_sh(out, log)};
+  // The quick scenario with no end in sight: at rest only below 1e-12 J, and 30 s of sim time.
+  // The quick cast itself now ends within 2-3 s of wall time, so a Ctrl-C at a fixed time could
+  // come after its end (session 8: once in a CI run).
+  const fs::path scenario = tmp_ / "quick_long.yaml";
+  {
+    std::string yaml = read_text(kScripts + "scenarios/quick.yaml");
+    const std::regex end_time("max_time_s: *[0-9.eE+-]+"), at_rest("settle_kinetic_energy_J: *[0-9.eE+-]+");
+    ASSERT_TRUE(std::regex_search(yaml, end_time) && std::regex_search(yaml, at_rest)) << "quick.yaml changed";
+    yaml = std::regex_replace(std::regex_replace(yaml, end_time, "max_time_s: 30"), at_rest, "settle_kinetic_energy_J: 1.0e-12");
+    std::ofstream(scenario) << yaml;
+  }
+  Script cast{cast_sh(out, log, scenario.string())};
   ASSERT_GT(cast.pid, 0);
   ASSERT_TRUE(node_started(log, out, 30)) << read_text(log);
-  // The quick cast takes 6 to 10 s on one thread: 2 s in, it is pouring.
+  // 2 s in, it is pouring.
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const pid_t pgid = cast.pid;
   const auto t0 = Clock::now();
