@@ -78,31 +78,35 @@ print(m.group(1).rstrip() if m else "")' "$scen_dir/c1.yaml")"
 # shipped since (calibrated).
 mortar="$calibrated_contact
   mortar_drag: {viscosity_Pa_s: 120}"
+# Session 9: the same laws with the batch poured at its own density (inlet.feed packed_batch:
+# packed at rest in a cylinder, fibres inserted among the packed elements, released 5 mm above
+# the rim) instead of the loose stream, in cylinders of radius 68 and 74 mm.
 names=(base low_inlet glued viscous damped fast damped_fast damped_fast_lw damped_fast_bond damped_dump calibrated_s3
-       calibrated_mortar calibrated_low calibrated)
+       calibrated_mortar calibrated_low calibrated packed_r68 packed)
 declare -A inlet_radius=([base]=25 [low_inlet]=25 [glued]=25 [viscous]=25 [damped]=25 [fast]=50 [damped_fast]=50
                          [damped_fast_lw]=50 [damped_fast_bond]=50 [damped_dump]=60 [calibrated_s3]=60
-                         [calibrated_mortar]=60 [calibrated_low]=60 [calibrated]=74)
+                         [calibrated_mortar]=60 [calibrated_low]=60 [calibrated]=74 [packed_r68]=68 [packed]=74)
 declare -A inlet_rate=([base]=1.0 [low_inlet]=1.0 [glued]=1.0 [viscous]=1.0 [damped]=1.0 [fast]=3.0 [damped_fast]=3.0
                        [damped_fast_lw]=3.0 [damped_fast_bond]=3.0 [damped_dump]=6.0 [calibrated_s3]=6.0
-                       [calibrated_mortar]=6.0 [calibrated_low]=6.0 [calibrated]=12.0)
-declare -A inlet_height=([low_inlet]=165 [calibrated_low]=170)   # mm; 300 otherwise
+                       [calibrated_mortar]=6.0 [calibrated_low]=6.0 [calibrated]=12.0 [packed_r68]=12.0 [packed]=12.0)
+declare -A inlet_height=([low_inlet]=165 [calibrated_low]=170 [packed_r68]=155 [packed]=155)   # mm; 300 otherwise
+declare -A inlet_feed=([packed_r68]=packed_batch [packed]=packed_batch)   # stream otherwise
 declare -A contact=([base]="" [low_inlet]="" [glued]="$glued" [viscous]="$viscous" [damped]="$damped" [fast]=""
                     [damped_fast]="$damped" [damped_fast_lw]="$lw" [damped_fast_bond]="$bonded" [damped_dump]="$damped"
                     [calibrated_s3]="$calibrated_contact" [calibrated_mortar]="$mortar" [calibrated_low]="$calibrated_contact"
-                    [calibrated]="$calibrated_contact")
+                    [calibrated]="$calibrated_contact" [packed_r68]="$calibrated_contact" [packed]="$calibrated_contact")
 # The slump flow of element-law candidates (no fibres: the fibre keys do not matter there).
 slump_names=(damped lw35_100 lw20_100 calibrated)
 declare -A slump_contact=([damped]="$damped" [lw35_100]="$lw"
                           [lw20_100]="${lw/paste_yield_stress_Pa: 35/paste_yield_stress_Pa: 20}" [calibrated]="$calibrated_contact")
 
 # make_scenario BASE NAME OUT RADIUS RATE CONTACT: the base scenario with the candidate's inlet
-# (and inlet_height[NAME], 300 mm by default)
+# (and inlet_height[NAME], 300 mm by default; inlet_feed[NAME], stream by default)
 # and contact section, no images, and the end at rest (kinetic energy < 1e-4 J for 0.3 s).
 make_scenario() {
-  /usr/bin/python3 - "$1" "$2" "$3" "$4" "$5" "$6" "$seed" "${inlet_height[$2]:-300}" <<'PY'
+  /usr/bin/python3 - "$1" "$2" "$3" "$4" "$5" "$6" "$seed" "${inlet_height[$2]:-300}" "${inlet_feed[$2]:-stream}" <<'PY'
 import re, sys
-base, name, dst, radius, rate, block, seed, height = sys.argv[1:]
+base, name, dst, radius, rate, block, seed, height, feed = sys.argv[1:]
 s = open(base).read()
 def sub(pattern, repl, required=True):
     global s
@@ -113,6 +117,8 @@ sub(r"^seed: .*$", f"seed: {seed}")
 sub(r"^(  height_mm:).*$", rf"\g<1> {height}")
 sub(r"^(  radius_mm:).*$", rf"\g<1> {radius}")
 sub(r"^(  flow_rate_l_per_s:).*$", rf"\g<1> {rate}")
+s = re.sub(r"^  feed: .*\n", "", s, flags=re.M)  # the base's feed, if it names one
+sub(r"^inlet:[^\n]*$", f"inlet:\n  feed: {feed}")
 sub(r"^(  settle_kinetic_energy_J:) *[0-9.e+-]+", r"\g<1> 1.0e-4")
 sub(r"^(  settle_hold_s:) *[0-9.]+", r"\g<1> 0.3")
 sub(r"^(  images:) *\w+", r"\g<1> false", required=False)

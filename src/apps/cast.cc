@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
 
@@ -223,21 +224,34 @@ namespace {
 // fibre member spheres in a hash grid (a congested inlet is tried many times per millisecond).
 class SpawnZone {
  public:
-  explicit SpawnZone(double cell_m) : cell_(cell_m) {}
-  void add_element(const Vec3& x, double core_m, double outer_m) { elements_.push_back({x, core_m, outer_m}); }
-  void add_member(const Vec3& x) { members_[key(cell_of(x))].push_back(x); }
-  // A sphere of radius r at x overlaps an element's outer surface (use_core: its core).
+  // cell_m: of the member grid; element_cell_m: of the element grid, at least the largest outer
+  // diameter, so that an element overlapping a sphere no larger than itself lies in the 27 cells
+  // around the sphere's centre.
+  SpawnZone(double cell_m, double element_cell_m) : cell_(cell_m), element_cell_(element_cell_m) {}
+  void add_element(const Vec3& x, double core_m, double outer_m) {
+    elements_[key(cell_of(x, element_cell_))].push_back({x, core_m, outer_m});
+  }
+  void add_member(const Vec3& x) { members_[key(cell_of(x, cell_))].push_back(x); }
+  // A sphere of radius r (at most the largest element radius) at x overlaps an element's outer
+  // surface (use_core: its core).
   bool hits_element(const Vec3& x, double r, bool use_core) const {
-    for (const auto& e : elements_) {
-      const double reach = r + (use_core ? e.core_m : e.outer_m);
-      if ((e.x - x).squaredNorm() < reach * reach) return true;
-    }
+    const Eigen::Vector3i c = cell_of(x, element_cell_);
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        for (int k = -1; k <= 1; ++k) {
+          auto it = elements_.find(key(c + Eigen::Vector3i(i, j, k)));
+          if (it == elements_.end()) continue;
+          for (const auto& e : it->second) {
+            const double reach = r + (use_core ? e.core_m : e.outer_m);
+            if ((e.x - x).squaredNorm() < reach * reach) return true;
+          }
+        }
     return false;
   }
   // A member sphere centre lies closer than `reach` to x.
   bool hits_member(const Vec3& x, double reach) const {
     const int span = int(std::ceil(reach / cell_));
-    const Eigen::Vector3i c = cell_of(x);
+    const Eigen::Vector3i c = cell_of(x, cell_);
     for (int i = -span; i <= span; ++i)
       for (int j = -span; j <= span; ++j)
         for (int k = -span; k <= span; ++k) {
@@ -254,14 +268,14 @@ class SpawnZone {
     Vec3 x;
     double core_m, outer_m;
   };
-  Eigen::Vector3i cell_of(const Vec3& x) const {
-    return Eigen::Vector3i(int(std::floor(x.x() / cell_)), int(std::floor(x.y() / cell_)), int(std::floor(x.z() / cell_)));
+  static Eigen::Vector3i cell_of(const Vec3& x, double cell) {
+    return Eigen::Vector3i(int(std::floor(x.x() / cell)), int(std::floor(x.y() / cell)), int(std::floor(x.z() / cell)));
   }
   static int64_t key(const Eigen::Vector3i& c) {
     return (int64_t(c.x()) * 73856093) ^ (int64_t(c.y()) * 19349663) ^ (int64_t(c.z()) * 83492791);
   }
-  double cell_;
-  std::vector<Element> elements_;
+  double cell_, element_cell_;
+  std::unordered_map<int64_t, std::vector<Element>> elements_;
   std::unordered_map<int64_t, std::vector<Vec3>> members_;
 };
 
@@ -270,6 +284,13 @@ class SpawnZone {
 struct Cast::Spawn {
   SpawnZone zone;
 };
+
+namespace {
+// The element cell of a SpawnZone: the largest outer diameter of the batch.
+double element_grid_cell_m(const core::ElementSet& set) {
+  return 2.0 * *std::max_element(set.outer_radius_m.begin(), set.outer_radius_m.end());
+}
+}  // namespace
 
 double Cast::inlet_exit_speed_m_per_s() const {
   // Fresh concrete leaves the inlet at the stream's mean exit speed Q / (pi r^2), capped at
@@ -333,7 +354,11 @@ void Cast::pour(double t) {
   const bool more_fibres = fibres_poured_ < fibre_total_;
   if (!more_elements && !more_fibres) return;
   // The bodies that can reach the spawn band: those above the inlet less one fibre length.
-  Spawn sp{SpawnZone(4.0 * fibre_geometry_.sphere_radius_m)};
+  if (scenario_.inlet.feed == io::InletFeed::kPackedBatch) {
+    if (elements_poured_ == 0) pour_packed_batch();
+    return;
+  }
+  Spawn sp{SpawnZone(4.0 * fibre_geometry_.sphere_radius_m, element_grid_cell_m(elements_))};
   const double z_min = scenario_.inlet.height_m - 2 * fibre_geometry_.bounding_radius_m - 0.03;
   const auto& E = world_->elements();
   for (size_t e = 0; e < E.size(); ++e)
@@ -354,6 +379,104 @@ void Cast::pour(double t) {
          double(fibres_poured_ + 1) * double(pour_order_.size()) <= double(elements_poured_) * fibre_total_ + 1e-9) {
     if (!try_spawn_fibre(sp)) break;
     ++fibres_poured_;
+  }
+}
+
+void Cast::pour_packed_batch() {
+  // The batch of fresh concrete at its own density (inlet.feed packed_batch, io/scenario.h):
+  // packed at rest in a cylinder of the inlet's radius, the fibres inserted among the packed
+  // elements, released at rest. Everything here happens before t = 0, in a world of its own
+  // with the cast's contact laws; it is drawn from the cast's random stream, so a scenario and
+  // seed give the same batch at any thread count.
+  const auto& in = scenario_.inlet;
+  const double r_cyl = in.radius_m;
+  const Vec3 axis(in.centre_m[0], in.centre_m[1], 0.0);
+  core::World pack(world_->config());
+  // Loose start: outer spheres at 30 % of the cylinder, drawn clear of each other (random
+  // sequential addition), then settled under gravity to the bed's density (~0.59).
+  const double area = core::kPi * r_cyl * r_cyl;
+  double column_m = elements_.outer_volume_m3 / (area * 0.30);
+  core::Frustum tube;
+  tube.base_centre_m = axis;
+  tube.base_radius_m = tube.top_radius_m = r_cyl;
+  tube.height_m = 1.2 * column_m;
+  pack.set_walls({core::Wall{Vec3::UnitZ(), 0.0}, core::frustum_wall(tube)});
+  SpawnZone zone(4.0 * fibre_geometry_.sphere_radius_m, element_grid_cell_m(elements_));
+  for (size_t n = 0; n < pour_order_.size(); ++n) {
+    const size_t idx = pour_order_[n];
+    const double R = elements_.outer_radius_m[idx];
+    if (R >= r_cyl) {
+      std::ostringstream msg;
+      msg << "scenario " << scenario_.name << ": inlet.radius_mm = " << r_cyl * 1e3
+          << " mm is no wider than an element (outer radius " << R * 1e3 << " mm) for feed packed_batch";
+      throw std::invalid_argument(msg.str());
+    }
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 0 && attempt % 200 == 0) column_m *= 1.1;  // crowded: a taller column
+      const double rr = (r_cyl - R) * std::sqrt(rng_.uniform()), phi = rng_.uniform(0, 2 * core::kPi);
+      const Vec3 x = axis + Vec3(rr * std::cos(phi), rr * std::sin(phi), rng_.uniform(R, std::max(column_m - R, R)));
+      if (zone.hits_element(x, R, false)) continue;
+      pack.add_element(x, elements_.core_radius_m[idx], R, elements_.mass_kg[idx]);
+      zone.add_element(x, elements_.core_radius_m[idx], R);
+      break;
+    }
+  }
+  if (tube.height_m < 1.2 * column_m) {
+    tube.height_m = 1.2 * column_m;
+    pack.set_walls({core::Wall{Vec3::UnitZ(), 0.0}, core::frustum_wall(tube)});
+  }
+  // Settled: at least 0.2 s, then the cast's own rest criterion (kinetic energy), within 5 s.
+  pack.set_time_step(dt_s_);
+  const int block = std::max(1, int(std::lround(5e-3 / dt_s_)));
+  while (pack.time_s() < 5.0 && (pack.time_s() < 0.2 || pack.kinetic_energy_J() >= scenario_.time.settle_kinetic_energy_J))
+    pack.step(block);
+  // Released with the batch's lowest point at the inlet height.
+  const auto& P = pack.elements();
+  double z_low = std::numeric_limits<double>::infinity(), z_high = -z_low;
+  for (size_t e = 0; e < P.size(); ++e) {
+    z_low = std::min(z_low, P.position_m[e].z() - P.outer_radius_m[e]);
+    z_high = std::max(z_high, P.position_m[e].z() + P.outer_radius_m[e]);
+  }
+  const Vec3 lift(0, 0, in.height_m - z_low);
+  SpawnZone placed(4.0 * fibre_geometry_.sphere_radius_m, element_grid_cell_m(elements_));
+  for (size_t e = 0; e < P.size(); ++e) {
+    world_->add_element(P.position_m[e] + lift, P.core_radius_m[e], P.outer_radius_m[e], P.mass_kg[e]);
+    placed.add_element(P.position_m[e] + lift, P.core_radius_m[e], P.outer_radius_m[e]);
+  }
+  elements_poured_ = pour_order_.size();
+  // Fibres at uniform random positions in the packed column and isotropic orientations, no wire
+  // inside a core or touching another wire, every wire inside the cylinder.
+  const double r_f = fibre_geometry_.sphere_radius_m;
+  const double z0 = in.height_m + r_f, z1 = in.height_m + (z_high - z_low) - r_f;
+  std::vector<Vec3> trial(fibre_geometry_.member_m.size());
+  constexpr int kAttemptsPerFibre = 20000;
+  for (; fibres_poured_ < fibre_total_; ++fibres_poured_) {
+    bool done = false;
+    for (int attempt = 0; attempt < kAttemptsPerFibre && !done; ++attempt) {
+      const Quat q = rng_.rotation();
+      const double rr = r_cyl * std::sqrt(rng_.uniform()), phi = rng_.uniform(0, 2 * core::kPi);
+      const Vec3 c = axis + Vec3(rr * std::cos(phi), rr * std::sin(phi), rng_.uniform(z0, z1));
+      const core::Mat3 R = q.toRotationMatrix();
+      bool free = true;
+      for (size_t k = 0; k < trial.size() && free; ++k) {
+        const Vec3 x = c + R * fibre_geometry_.member_m[k];
+        trial[k] = x;
+        const Vec3 radial(x.x() - axis.x(), x.y() - axis.y(), 0.0);
+        free = radial.norm() <= r_cyl - r_f && x.z() >= z0 && x.z() <= z1 && !placed.hits_element(x, r_f, true) &&
+               !placed.hits_member(x, 2 * r_f);
+      }
+      if (!free) continue;
+      world_->add_fibre(c, q);
+      for (const auto& x : trial) placed.add_member(x);
+      done = true;
+    }
+    if (!done) {
+      std::ostringstream msg;
+      msg << "scenario " << scenario_.name << ": only " << fibres_poured_ << " of " << fibre_total_
+          << " fibres fit among the packed elements of a batch of inlet.radius_mm = " << r_cyl * 1e3
+          << " mm (feed packed_batch): widen the inlet";
+      throw std::invalid_argument(msg.str());
+    }
   }
 }
 

@@ -91,6 +91,8 @@ class Cast {
  private:
   struct Spawn;  // bodies near the inlet, collected once per pour check
   void pour(double time_s);
+  // inlet.feed packed_batch: packs the whole batch, inserts the fibres, releases it (at t = 0).
+  void pour_packed_batch();
   bool try_spawn_element(size_t idx, Spawn& spawn);
   bool try_spawn_fibre(Spawn& spawn);
   double inlet_exit_speed_m_per_s() const;

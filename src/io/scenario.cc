@@ -513,6 +513,7 @@ const Choices<FibreShape> kShapes = {{"hooked_4d", FibreShape::kHooked4d},
 const Choices<FibreCountConvention> kConventions = {
     {"straight_wire", FibreCountConvention::kStraightWire},
     {"developed_length", FibreCountConvention::kDevelopedLength}};
+const Choices<InletFeed> kFeeds = {{"stream", InletFeed::kStream}, {"packed_batch", InletFeed::kPackedBatch}};
 const Choices<ContactModel> kModels = {{"sfrscc", ContactModel::kSfrscc},
                                        {"linear_hooke", ContactModel::kLinearHooke}};
 
@@ -736,6 +737,21 @@ void parse_inlet(const MapReader& r, const FormworkSection& formwork, InletSecti
   read_number(r, "flow_rate_l_per_s", above(0.0, 1.0e6), kLitrePerSecond, inlet.flow_rate_m3_per_s,
               Need::kRequired);
   read_optional_number(r, "pour_volume_l", above(0.0, 1.0e9), kLitre, Absent::kAuto, inlet.pour_volume_m3);
+  read_choice(r, "feed", kFeeds, inlet.feed);
+  if (inlet.feed == InletFeed::kPackedBatch) {
+    // The packed batch falls as one mass: its cylinder must lie over the mould's footprint, or
+    // it lands on the rim.
+    double room = formwork.size_m[0];
+    for (std::size_t i = 0; i < 2; ++i)
+      room = std::min({room, inlet.centre_m[i], formwork.size_m[i] - inlet.centre_m[i]});
+    if (inlet.radius_m > room) {
+      r.fail_at(*r.find("radius_mm"), "number in (0, " + file_text(room, kMillimetre) +
+                                          "] mm with feed packed_batch (the batch's cylinder over the formwork)");
+    }
+    if (const MapReader::Entry* sched = r.find("schedule"); sched != nullptr && sched->value.size() > 0) {
+      r.fail_at(*sched, "[] with feed packed_batch (the batch is released at once; the schedule is for feed stream)");
+    }
+  }
   const std::vector<MapReader> steps = read_section_list(r, "schedule", 0, {"t_s", "rate_l_per_s"});
   if (r.find("schedule") != nullptr) {
     std::vector<PourStep> schedule;
@@ -827,7 +843,7 @@ Scenario parse_root(const std::string& file, const YAML::Node& root) {
   }
   parse_formwork(*read_section(r, "formwork", Need::kRequired, {"size_mm", "open_top"}), s.formwork);
   parse_inlet(*read_section(r, "inlet", Need::kRequired,
-                            {"centre_mm", "height_mm", "radius_mm", "flow_rate_l_per_s", "schedule",
+                            {"feed", "centre_mm", "height_mm", "radius_mm", "flow_rate_l_per_s", "schedule",
                              "pour_volume_l"}),
               s.formwork, s.inlet);
   parse_time(*read_section(r, "time", Need::kRequired,
@@ -1000,8 +1016,8 @@ bool operator==(const PourStep& a, const PourStep& b) {
   return a.time_s == b.time_s && a.rate_m3_per_s == b.rate_m3_per_s;
 }
 bool operator==(const InletSection& a, const InletSection& b) {
-  return std::tie(a.centre_m, a.height_m, a.radius_m, a.flow_rate_m3_per_s, a.schedule, a.pour_volume_m3) ==
-         std::tie(b.centre_m, b.height_m, b.radius_m, b.flow_rate_m3_per_s, b.schedule, b.pour_volume_m3);
+  return std::tie(a.feed, a.centre_m, a.height_m, a.radius_m, a.flow_rate_m3_per_s, a.schedule, a.pour_volume_m3) ==
+         std::tie(b.feed, b.centre_m, b.height_m, b.radius_m, b.flow_rate_m3_per_s, b.schedule, b.pour_volume_m3);
 }
 bool operator==(const TimeSection& a, const TimeSection& b) {
   return std::tie(a.dt_s, a.max_time_s, a.settle_kinetic_energy_J, a.settle_hold_s) ==
@@ -1145,6 +1161,7 @@ std::string to_yaml(const Scenario& s) {
   w.end();
 
   w.begin("inlet");
+  w.word("feed", choice_name(kFeeds, s.inlet.feed));
   w.numbers("centre_mm", s.inlet.centre_m.data(), s.inlet.centre_m.size(), kMillimetre);
   w.number("height_mm", s.inlet.height_m, kMillimetre);
   w.number("radius_mm", s.inlet.radius_m, kMillimetre);

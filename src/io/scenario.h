@@ -218,7 +218,22 @@ struct PourStep {
 };
 
 // Concrete enters through a circular inlet above the mould (model.md §1 "Pouring").
+// How the concrete enters the mould.
+// - kStream: the elements are spawned one by one in a 20 mm band above the inlet disc, each clear
+//   of the others' paste, at the flow rate. Such a stream is loose: in the shipped C1 cast it
+//   holds about 25 % solid (outer spheres) at the inlet and 10-15 % in flight, against 59 % in the
+//   bed, so it compacts 2.5-6 times on landing, and an affine vertical compression of that order
+//   lays isotropic fibres flat (|p_z| 0.5 -> ~0.2). Fresh concrete is incompressible: a real
+//   stream narrows as it falls, it does not thin out.
+// - kPackedBatch: the whole batch is first packed at rest under gravity in a cylinder of the
+//   inlet's radius (the bed's own density), the fibres are inserted among the packed elements at
+//   random positions and orientations, and the batch is released at rest at t = 0 with its
+//   bottom at height_m: a tipped bucket whose contents leave as one dense mass.
+//   flow_rate_m3_per_s is not used, and a schedule is refused.
+enum class InletFeed { kStream, kPackedBatch };
+
 struct InletSection {
+  InletFeed feed = InletFeed::kStream;
   std::array<double, 2> centre_m = {0.075, 0.075};  // x, y in the formwork frame
   double height_m = 0.300;                          // above the floor (z)
   double radius_m = 0.025;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -115,6 +116,82 @@ TEST(Cast, DeterministicForSameSeedAndThreads) {
   expect_identical(run_to_end(a), run_to_end(b));
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+// inlet.feed packed_batch: the batch leaves the inlet at the bed's own density, not as the loose
+// stream of the stream feed, with the fibres among its elements and everything at rest.
+std::string packed_tiny() {
+  std::string text = kTinyScenario;
+  const std::string from = "inlet: {centre_mm: [20, 20], height_mm: 60, radius_mm: 12, flow_rate_l_per_s: 0.4}";
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "inlet: {feed: packed_batch, centre_mm: [20, 20], height_mm: 45, radius_mm: 18, flow_rate_l_per_s: 0.4}");
+  return text;
+}
+
+TEST(Cast, PackedBatchLeavesTheInletAtTheBedsDensity) {
+  const io::Scenario s = io::parse_scenario(packed_tiny(), "tiny.yaml");
+  Cast cast(s, io::to_yaml(s));
+  cast.advance(1);
+  const auto& E = cast.world().elements();
+  const auto& F = cast.world().fibres();
+  ASSERT_EQ(E.size(), cast.element_set().size());
+  ASSERT_EQ(int(F.size()), cast.fibre_count_total());
+  EXPECT_NEAR(cast.progress().poured_fraction, 1.0, 1e-12);
+  const core::Vec3 axis(0.020, 0.020, 0.0);
+  const double r_cyl = 0.018;
+  double z_low = 1, z_high = 0, volume = 0;
+  for (size_t e = 0; e < E.size(); ++e) {
+    const core::Vec3 d = E.position_m[e] - axis;
+    // Inside the cylinder (the tube's Kelvin spring allows a fraction of a millimetre).
+    EXPECT_LE(std::hypot(d.x(), d.y()), r_cyl - E.outer_radius_m[e] + 5e-4) << e;
+    // Released at rest: after one step, the free fall and the packing's contacts unloading.
+    EXPECT_LT(E.velocity_m_per_s[e].norm(), 0.01) << e;
+    z_low = std::min(z_low, E.position_m[e].z() - E.outer_radius_m[e]);
+    z_high = std::max(z_high, E.position_m[e].z() + E.outer_radius_m[e]);
+    volume += 4.0 / 3.0 * core::kPi * std::pow(E.outer_radius_m[e], 3);
+  }
+  EXPECT_NEAR(z_low, 0.045, 1e-6);  // its bottom at the inlet height
+  // Packed: the elements were drawn at 30 % of the cylinder and settled. Here the tube is only
+  // 2.5 elements wide, so the wall keeps them from the 0.59 of the cube's bed (0.64 is random
+  // close packing in bulk); the C1 stream feed holds 10-25 % in flight.
+  const double solid = volume / (core::kPi * r_cyl * r_cyl * (z_high - z_low));
+  EXPECT_GT(solid, 0.40);
+  EXPECT_LT(solid, 0.66);
+  // Every wire among the elements: inside the cylinder, outside every core.
+  const auto& members = F.member_position_m;
+  const double r_f = cast.world().fibre_geometry().sphere_radius_m;
+  for (const auto& x : members) {
+    const core::Vec3 d = x - axis;
+    EXPECT_LE(std::hypot(d.x(), d.y()), r_cyl - r_f + 1e-6);
+    EXPECT_GE(x.z(), z_low);
+    EXPECT_LE(x.z(), z_high);
+    for (size_t e = 0; e < E.size(); ++e)
+      EXPECT_GE((x - E.position_m[e]).norm(), E.core_radius_m[e] + r_f - 1e-6);
+  }
+  for (size_t f = 0; f < F.size(); ++f) EXPECT_LT(F.velocity_m_per_s[f].norm(), 0.01);
+}
+
+TEST(Cast, PackedBatchIsDeterministicAndLandsInTheMould) {
+  auto run = [](io::Snapshot* out) {
+    const io::Scenario s = io::parse_scenario(packed_tiny(), "tiny.yaml");
+    Cast cast(s, io::to_yaml(s));
+    while (!cast.done()) cast.advance(200);
+    *out = cast.snapshot();
+    // At rest in the 40 mm mould: the batch fell 5 mm onto the rim's level and spread inside.
+    const auto& E = cast.world().elements();
+    for (size_t e = 0; e < E.size(); ++e) {
+      for (int a = 0; a < 2; ++a) {
+        EXPECT_GT(E.position_m[e][a], 0.0);
+        EXPECT_LT(E.position_m[e][a], 0.040);
+      }
+      EXPECT_LT(E.position_m[e].z(), 0.045 + 0.040);
+    }
+  };
+  io::Snapshot a, b;
+  run(&a);
+  run(&b);
+  expect_identical(a, b);
 }
 
 TEST(Cast, KillMinus9LeavesEarlierSnapshotsReadable) {

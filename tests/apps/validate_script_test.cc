@@ -108,9 +108,19 @@ TEST(CalibrateScript, DryRunWritesEveryCandidateAndEachLoads) {
       EXPECT_EQ(s.inlet.radius_m, c1.inlet.radius_m);
       EXPECT_EQ(s.inlet.flow_rate_m3_per_s, c1.inlet.flow_rate_m3_per_s);
       EXPECT_EQ(s.inlet.height_m, c1.inlet.height_m);
+      EXPECT_EQ(s.inlet.feed, c1.inlet.feed);
+    } else if (name == "packed") {  // session 9: the shipped laws, the batch poured at its own density
+      const sfrscc::io::Scenario c1 = sfrscc::io::load_scenario(std::string(SFRSCC_SOURCE_DIR) +
+                                                                "/launch_free_scripts/scenarios/c1.yaml");
+      EXPECT_EQ(s.contact, c1.contact);
+      EXPECT_EQ(s.inlet.feed, sfrscc::io::InletFeed::kPackedBatch);
+      EXPECT_EQ(s.inlet.radius_m, 0.074);
+      EXPECT_EQ(s.inlet.height_m, 0.155);
+    } else if (name != "packed_r68") {
+      EXPECT_EQ(s.inlet.feed, sfrscc::io::InletFeed::kStream) << name;
     }
   }
-  EXPECT_EQ(casts, 14);
+  EXPECT_EQ(casts, 16);
   EXPECT_EQ(slumps, 4);
   fs::remove_all(dir);
 }

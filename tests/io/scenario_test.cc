@@ -416,6 +416,23 @@ TEST(ScenarioErrors, BadChoice) {
                {"test.yaml:15: key 'fibre.shape' = hooked: allowed one of hooked_4d, straight"});
 }
 
+// inlet.feed packed_batch: the batch's cylinder must lie over the mould, and it takes no schedule.
+TEST(ScenarioErrors, PackedBatchFeed) {
+  expect_error(replaced(kBase, "  radius_mm: 25\n", "  radius_mm: 25\n  feed: bucket\n"),
+               {"test.yaml:11: key 'inlet.feed' = bucket: allowed one of stream, packed_batch"});
+  const std::string packed = replaced(kBase, "  radius_mm: 25\n", "  radius_mm: 25\n  feed: packed_batch\n");
+  expect_error(replaced(packed, "centre_mm: [75, 75]", "centre_mm: [75, 20]"),
+               {"test.yaml:10: key 'inlet.radius_mm' = 25: allowed number in (0, 20] mm with feed packed_batch"});
+  expect_error(replaced(packed, "  flow_rate_l_per_s: 1\n", "  flow_rate_l_per_s: 1\n  schedule: [{t_s: 1, rate_l_per_s: 0}]\n"),
+               {"test.yaml:13: key 'inlet.schedule'", "allowed [] with feed packed_batch"});
+  // The stream feed keeps its old freedom: a wide inlet near a wall is fine.
+  EXPECT_EQ(parse_scenario(replaced(kBase, "centre_mm: [75, 75]", "centre_mm: [75, 20]"), "test.yaml").inlet.feed,
+            InletFeed::kStream);
+  const Scenario s = parse_scenario(packed, "test.yaml");
+  EXPECT_EQ(s.inlet.feed, InletFeed::kPackedBatch);
+  expect_round_trip(s);
+}
+
 TEST(ScenarioErrors, MissingRequiredSection) {
   expect_error(replaced(kBase, "time:\n  max_time_s: 1\n", ""),
                {"test.yaml:1: key 'time' = (missing): allowed mapping (section) (required)"});
