@@ -172,6 +172,27 @@ TEST(Cast, PackedBatchLeavesTheInletAtTheBedsDensity) {
   for (size_t f = 0; f < F.size(); ++f) EXPECT_LT(F.velocity_m_per_s[f].norm(), 0.01);
 }
 
+// A batch that cannot be packed or cannot take its fibres is refused with the numbers, not cast.
+TEST(Cast, PackedBatchThatCannotHoldItsBodiesIsRefused) {
+  auto message = [](const std::string& text) -> std::string {
+    const io::Scenario s = io::parse_scenario(text, "tiny.yaml");
+    try {
+      Cast cast(s, io::to_yaml(s));
+      cast.advance(1);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  std::string narrow = packed_tiny();
+  narrow.replace(narrow.find("radius_mm: 18"), 13, "radius_mm: 5");
+  EXPECT_NE(message(narrow).find("inlet.radius_mm = 5 mm is no wider than an element"), std::string::npos) << message(narrow);
+  std::string crowded = packed_tiny();
+  crowded.replace(crowded.find("count: 6"), 8, "count: 3000");
+  const std::string m = message(crowded);
+  EXPECT_NE(m.find(" of 3000 fibres fit among the packed elements"), std::string::npos) << m;
+}
+
 TEST(Cast, PackedBatchIsDeterministicAndLandsInTheMould) {
   auto run = [](io::Snapshot* out) {
     const io::Scenario s = io::parse_scenario(packed_tiny(), "tiny.yaml");
