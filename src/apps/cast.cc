@@ -286,8 +286,10 @@ struct Cast::Spawn {
 };
 
 namespace {
-// The element cell of a SpawnZone: the largest outer diameter of the batch.
+// The element cell of a SpawnZone: the largest outer diameter of the batch (any positive size
+// when there are no elements: the grid then stays empty).
 double element_grid_cell_m(const core::ElementSet& set) {
+  if (set.outer_radius_m.empty()) return 0.01;
   return 2.0 * *std::max_element(set.outer_radius_m.begin(), set.outer_radius_m.end());
 }
 }  // namespace
@@ -390,6 +392,10 @@ void Cast::pour_packed_batch() {
   // seed give the same batch at any thread count.
   const auto& in = scenario_.inlet;
   const double r_cyl = in.radius_m;
+  if (pour_order_.empty()) {
+    throw std::invalid_argument("scenario " + scenario_.name +
+                                ": feed packed_batch has no elements to pack (the pour's volume and gradation give none)");
+  }
   const Vec3 axis(in.centre_m[0], in.centre_m[1], 0.0);
   core::World pack(world_->config());
   // Loose start: outer spheres at 30 % of the cylinder, drawn clear of each other (random
