@@ -66,7 +66,8 @@ viscous='  paste_yield_stress_Pa: 35
 
 # The eleven C1 candidates of session 3 (and three of session 4), in the order they were tried (README "Calibration"):
 # the pour and the dissipation move the orientation; the fibre bond and the paste's tau0/mu_p
-# hardly do. "calibrated" is the shipped set (scenarios/c1.yaml as it is).
+# hardly do. "calibrated" is session 4's set (scenarios/c1.yaml with the stream feed from 300 mm);
+# "packed" is the shipped set (scenarios/c1.yaml as it is, session 9).
 calibrated_contact="$(/usr/bin/python3 -c '
 import re, sys
 s = open(sys.argv[1]).read()

@@ -46,11 +46,12 @@ formwork:
   size_mm: [150, 150, 150]
   open_top: true
 
-inlet:                              # central inlet above the mould (the paper's radial flow)
-  centre_mm: [75, 75]
-  height_mm: 300
-  radius_mm: 74                     # calibrated on C1 (not given in the paper): the cube poured in one go over
-  flow_rate_l_per_s: 12.0           # the whole mould, as from a tipped bucket (delivers ~5.7 L/s where it has room: poured in 0.6 s)
+inlet:                              # central, the batch in one go as from a tipped bucket (calibrated on C1; the paper gives no pour)
+  feed: packed_batch                # at its own density: packed at rest, fibres among the elements, released at once
+  centre_mm: [75, 75]               # (README "Calibration", session 9: the loose stream of feed stream
+  height_mm: 155                    # compacts 2.5-6x on landing and lays the fibres flat); its bottom 5 mm above the rim,
+  radius_mm: 74                     # a cylinder of Ø 148 mm, 1 mm inside the side walls
+  flow_rate_l_per_s: 12.0           # not used by feed packed_batch
   pour_volume_l: auto
   schedule: []
 

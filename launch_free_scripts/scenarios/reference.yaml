@@ -157,14 +157,15 @@ formwork:
 
 # Concrete enters through a circular inlet above the mould (model.md §1, "Pouring").
 inlet:
-  feed: stream                      # stream (default): elements spawned one by one, clear of each other, in a
+  feed: packed_batch                # stream (default): elements spawned one by one, clear of each other, in a
                                     # 20 mm band above the inlet disc at flow_rate (a loose stream that compacts
                                     # on landing) | packed_batch: the whole batch packed at rest in a cylinder of
                                     # radius_mm, fibres inserted among the packed elements, released at rest at
                                     # t = 0 with its bottom at height_mm (a tipped bucket; radius_mm then at most
                                     # the distance to the nearest side wall, flow_rate_l_per_s unused, schedule [])
   centre_mm: [75, 75]               # required. 2 numbers in [0, size_mm] mm: x, y over the mould
-  height_mm: 300                    # required. number in (0, 100000] mm: inlet height above the floor
+  height_mm: 155                    # required. number in (0, 100000] mm: inlet height above the floor
+                                    # (packed_batch: of the batch's bottom)
   radius_mm: 74                     # required. number in (0, 10000] mm
   flow_rate_l_per_s: 12.0           # required. number in (0, 1e6] L/s: rate from t = 0 on
   pour_volume_l: auto               # auto (the formwork volume) | number in (0, 1e9] L: total poured
