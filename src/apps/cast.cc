@@ -402,11 +402,6 @@ void Cast::pour_packed_batch() {
   // sequential addition), then settled under gravity to the bed's density (~0.59).
   const double area = core::kPi * r_cyl * r_cyl;
   double column_m = elements_.outer_volume_m3 / (area * 0.30);
-  core::Frustum tube;
-  tube.base_centre_m = axis;
-  tube.base_radius_m = tube.top_radius_m = r_cyl;
-  tube.height_m = 1.2 * column_m;
-  pack.set_walls({core::Wall{Vec3::UnitZ(), 0.0}, core::frustum_wall(tube)});
   SpawnZone zone(4.0 * fibre_geometry_.sphere_radius_m, element_grid_cell_m(elements_));
   for (size_t n = 0; n < pour_order_.size(); ++n) {
     const size_t idx = pour_order_[n];
@@ -427,10 +422,12 @@ void Cast::pour_packed_batch() {
       break;
     }
   }
-  if (tube.height_m < 1.2 * column_m) {
-    tube.height_m = 1.2 * column_m;
-    pack.set_walls({core::Wall{Vec3::UnitZ(), 0.0}, core::frustum_wall(tube)});
-  }
+  // The floor and the tube, once the column's height is known (nothing moved before).
+  core::Frustum tube;
+  tube.base_centre_m = axis;
+  tube.base_radius_m = tube.top_radius_m = r_cyl;
+  tube.height_m = 1.2 * column_m;
+  pack.set_walls({core::Wall{Vec3::UnitZ(), 0.0}, core::frustum_wall(tube)});
   // Settled: at least 0.2 s, then the cast's own rest criterion (kinetic energy), within 5 s.
   pack.set_time_step(dt_s_);
   const int block = std::max(1, int(std::lround(5e-3 / dt_s_)));
