@@ -447,26 +447,41 @@ void Cast::pour_packed_batch() {
     placed.add_element(P.position_m[e] + lift, P.core_radius_m[e], P.outer_radius_m[e]);
   }
   elements_poured_ = pour_order_.size();
-  // Fibres at uniform random positions in the packed column and isotropic orientations, no wire
-  // inside a core or touching another wire, every wire inside the cylinder.
+  // Fibres in isotropic orientations at uniform random positions in the packed column, no wire
+  // inside a core or touching another wire, every wire inside the cylinder and the column.
+  // Each fibre's orientation is drawn once and only its position is redrawn until it fits: the
+  // orientations are then exactly isotropic, whatever the crowding. Drawing both again on every
+  // rejection (as before session 10) keeps the orientations that fit more often, which the
+  // column's floor, top and tube select differently (vertical by the tube, horizontal by the
+  // floor and top): the C3 batch read mean |p_z| = 0.523 over 1,946 fibres (isotropic 0.500 +-
+  // 0.0065), C1's 0.491 by a near cancellation. The walls still order the fibres next to them,
+  // as a container does; only the mixture as a whole is isotropic.
   const double r_f = fibre_geometry_.sphere_radius_m;
   const double z0 = in.height_m + r_f, z1 = in.height_m + (z_high - z_low) - r_f;
-  std::vector<Vec3> trial(fibre_geometry_.member_m.size());
+  std::vector<Vec3> arm(fibre_geometry_.member_m.size()), trial(arm.size());
   constexpr int kAttemptsPerFibre = 20000;
   for (; fibres_poured_ < fibre_total_; ++fibres_poured_) {
+    const Quat q = rng_.rotation();
+    const core::Mat3 R = q.toRotationMatrix();
+    // The centroid's height range that keeps this orientation's wire in [z0, z1].
+    double arm_low = 0, arm_high = 0;
+    for (size_t k = 0; k < arm.size(); ++k) {
+      arm[k] = R * fibre_geometry_.member_m[k];
+      arm_low = std::min(arm_low, arm[k].z());
+      arm_high = std::max(arm_high, arm[k].z());
+    }
+    const double zc0 = z0 - arm_low, zc1 = z1 - arm_high;
     bool done = false;
-    for (int attempt = 0; attempt < kAttemptsPerFibre && !done; ++attempt) {
-      const Quat q = rng_.rotation();
-      const double rr = r_cyl * std::sqrt(rng_.uniform()), phi = rng_.uniform(0, 2 * core::kPi);
-      const Vec3 c = axis + Vec3(rr * std::cos(phi), rr * std::sin(phi), rng_.uniform(z0, z1));
-      const core::Mat3 R = q.toRotationMatrix();
+    for (int attempt = 0; attempt < kAttemptsPerFibre && !done && zc1 >= zc0; ++attempt) {
+      // The centroid is the mean of the wire's spheres, so it lies within r_cyl - r_f of the axis.
+      const double rr = (r_cyl - r_f) * std::sqrt(rng_.uniform()), phi = rng_.uniform(0, 2 * core::kPi);
+      const Vec3 c = axis + Vec3(rr * std::cos(phi), rr * std::sin(phi), rng_.uniform(zc0, zc1));
       bool free = true;
-      for (size_t k = 0; k < trial.size() && free; ++k) {
-        const Vec3 x = c + R * fibre_geometry_.member_m[k];
+      for (size_t k = 0; k < arm.size() && free; ++k) {
+        const Vec3 x = c + arm[k];
         trial[k] = x;
         const Vec3 radial(x.x() - axis.x(), x.y() - axis.y(), 0.0);
-        free = radial.norm() <= r_cyl - r_f && x.z() >= z0 && x.z() <= z1 && !placed.hits_element(x, r_f, true) &&
-               !placed.hits_member(x, 2 * r_f);
+        free = radial.norm() <= r_cyl - r_f && !placed.hits_element(x, r_f, true) && !placed.hits_member(x, 2 * r_f);
       }
       if (!free) continue;
       world_->add_fibre(c, q);

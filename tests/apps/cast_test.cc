@@ -172,6 +172,31 @@ TEST(Cast, PackedBatchLeavesTheInletAtTheBedsDensity) {
   for (size_t f = 0; f < F.size(); ++f) EXPECT_LT(F.velocity_m_per_s[f].norm(), 0.01);
 }
 
+// The inserted fibres are an isotropic mixture, however much the tube, floor and top select: in
+// this tube (36 mm wide, 20 mm fibres) a horizontal fibre fits only with its centre within 8 mm of
+// the axis, a vertical one almost anywhere. Redrawing the orientation with every rejected
+// position (before session 10) read mean |p_z| = 0.607 and mean p_z^2 = 0.473 here. For isotropic
+// directions mean |p_i| and mean p_i^2 are 1/2 and 1/3, with sample sd 0.289/sqrt(N) and 0.298/sqrt(N).
+TEST(Cast, PackedBatchFibresAreIsotropic) {
+  std::string text = packed_tiny();
+  text.replace(text.find("count: 6"), 8, "count: 400");
+  const io::Scenario s = io::parse_scenario(text, "tiny.yaml");
+  Cast cast(s, io::to_yaml(s));
+  cast.advance(1);
+  ASSERT_EQ(cast.world().fibres().size(), 400u);
+  core::Vec3 mean_abs = core::Vec3::Zero(), mean_sq = core::Vec3::Zero();
+  for (uint32_t f = 0; f < 400; ++f) {
+    const core::Vec3 p = cast.world().fibre_direction(f);
+    mean_abs += p.cwiseAbs() / 400.0;
+    mean_sq += p.cwiseProduct(p) / 400.0;
+  }
+  const double tol_abs = 4 * 0.2887 / std::sqrt(400.0), tol_sq = 4 * 0.2981 / std::sqrt(400.0);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(mean_abs[a], 0.5, tol_abs) << "axis " << a;
+    EXPECT_NEAR(mean_sq[a], 1.0 / 3.0, tol_sq) << "axis " << a;
+  }
+}
+
 // A batch that cannot be packed or cannot take its fibres is refused with the numbers, not cast.
 TEST(Cast, PackedBatchThatCannotHoldItsBodiesIsRefused) {
   auto message = [](const std::string& text) -> std::string {
