@@ -473,7 +473,9 @@ void Cast::pour_packed_batch() {
     const double zc0 = z0 - arm_low, zc1 = z1 - arm_high;
     bool done = false;
     for (int attempt = 0; attempt < kAttemptsPerFibre && !done && zc1 >= zc0; ++attempt) {
-      // The centroid is the mean of the wire's spheres, so it lies within r_cyl - r_f of the axis.
+      // The centroid (the wire's centre of mass) is the mean of its spheres, which sample the
+      // wire at equal arc length, to within 0.4 um for the 4D wire: it lies in their hull, and a
+      // centroid farther than r_cyl - r_f from the axis would leave a sphere outside.
       const double rr = (r_cyl - r_f) * std::sqrt(rng_.uniform()), phi = rng_.uniform(0, 2 * core::kPi);
       const Vec3 c = axis + Vec3(rr * std::cos(phi), rr * std::sin(phi), rng_.uniform(zc0, zc1));
       bool free = true;
