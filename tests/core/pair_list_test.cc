@@ -329,5 +329,114 @@ TEST(PairList, ABlockMovingAsOneRebuildsOnlyWhenItsFrameChanges) {
   EXPECT_GT(z_min, 0.5 * 2e-3) << "the block went into the floor";
 }
 
+// A lattice of elements added in a scrambled order, settling in a box at 1 and 2 threads, with
+// one element moved by hand between two calls. At two threads the stepping works on the
+// elements laid out by owner (World::element_order: the first slab's elements, then the
+// second's, each ascending in user index, the slabs apart along an axis); everything public
+// stays in the user's order and bit-identical to one thread's: the trajectories, the contact
+// state of a restart and the recorded pair forces.
+struct ScrambledRun {
+  std::vector<Vec3> x, v, w;
+  World::ContactState contacts;
+  std::vector<World::PairForce> pair_forces;
+  std::vector<uint32_t> first_order;  // World::element_order after the first step
+  std::vector<Vec3> first_x;          // the positions the first list was built from
+  size_t rebuilds = 0;
+};
+
+ScrambledRun settle_scrambled() {
+  WorldConfig cfg;
+  cfg.model = ContactModel::kLinearHooke;
+  for (double& c : cfg.hooke.c_n_N_s_per_m) c = 0.1;
+  cfg.skin_m = 0.3e-3;
+  World w(cfg);
+  w.set_walls(closed_box_walls(Vec3::Constant(0.06)));
+  const double r_m = 2e-3, m_kg = 1e-4;
+  std::vector<Vec3> lattice;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 8; ++k) lattice.emplace_back(3e-3 + 4.02e-3 * i, 3e-3 + 4.02e-3 * j, 2.1e-3 + 4.02e-3 * k);
+  Rng rng(17);
+  for (size_t i = lattice.size() - 1; i > 0; --i) std::swap(lattice[i], lattice[size_t(rng.uniform() * double(i + 1))]);
+  for (const Vec3& x : lattice) w.add_element(x, r_m, r_m, m_kg, Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), 0));
+  w.set_time_step(3e-5);
+  w.set_record_pair_forces(true);
+  ScrambledRun r;
+  r.first_x = w.elements().position_m;
+  w.step(1);
+  r.first_order = w.element_order();
+  for (int call = 0; call < 12; ++call) {
+    w.step(50);
+    if (call == 5) {  // a hand move between calls: the next step starts from it
+      w.elements().position_m[7] += Vec3(0, 0, 1e-4);
+      w.elements().velocity_m_per_s[7] = Vec3(0.2, 0, 0);
+      w.invalidate();
+    }
+  }
+  r.x = w.elements().position_m;
+  r.v = w.elements().velocity_m_per_s;
+  r.w = w.elements().angular_velocity_rad_per_s;
+  r.contacts = w.contact_state();
+  r.pair_forces = w.pair_forces();
+  r.rebuilds = w.stats().rebuilds;
+  return r;
+}
+
+TEST(PairList, ElementsLaidOutByOwnerChangeNoResult) {
+  omp_set_num_threads(1);
+  const ScrambledRun one = settle_scrambled();
+  omp_set_num_threads(2);
+  const ScrambledRun two = settle_scrambled();
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_TRUE(one.first_order.empty());  // one thread: the user's order
+  // Two threads: a permutation, two runs each ascending, the slabs apart along some axis.
+  const size_t n = two.x.size();
+  ASSERT_EQ(two.first_order.size(), n);
+  std::vector<uint32_t> sorted = two.first_order;
+  std::sort(sorted.begin(), sorted.end());
+  for (size_t i = 0; i < n; ++i) ASSERT_EQ(sorted[i], i);
+  size_t split = 0;
+  for (size_t i = 1; i < n; ++i)
+    if (two.first_order[i] < two.first_order[i - 1]) {
+      ASSERT_EQ(split, 0u) << "more than two runs";
+      split = i;
+    }
+  ASSERT_GT(split, n / 4) << "the scrambled lattice was not renumbered";
+  ASSERT_LT(split, 3 * n / 4);
+  bool apart = false;
+  for (int axis = 0; axis < 3; ++axis) {
+    double hi0 = -1, lo1 = 1;
+    for (size_t i = 0; i < n; ++i) {
+      const double c = one.first_x[two.first_order[i]][axis];
+      if (i < split) hi0 = std::max(hi0, c);
+      else lo1 = std::min(lo1, c);
+    }
+    apart = apart || hi0 <= lo1;
+  }
+  EXPECT_TRUE(apart) << "the two threads' elements are not slabs";
+  ASSERT_GT(one.rebuilds, 3u);
+  EXPECT_EQ(two.rebuilds, one.rebuilds);
+  ASSERT_EQ(two.x.size(), one.x.size());
+  for (size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(two.x[i], one.x[i]) << "element " << i;
+    ASSERT_EQ(two.v[i], one.v[i]) << "element " << i;
+    ASSERT_EQ(two.w[i], one.w[i]) << "element " << i;
+  }
+  ASSERT_GT(one.contacts.key.size(), 1000u);
+  EXPECT_TRUE(std::is_sorted(two.contacts.key.begin(), two.contacts.key.end()));
+  EXPECT_EQ(two.contacts.key, one.contacts.key);
+  EXPECT_EQ(two.contacts.shear_force_N, one.contacts.shear_force_N);
+  EXPECT_EQ(two.contacts.plastic_m, one.contacts.plastic_m);
+  EXPECT_EQ(two.contacts.flags, one.contacts.flags);
+  ASSERT_GT(one.pair_forces.size(), 300u);
+  ASSERT_EQ(two.pair_forces.size(), one.pair_forces.size());
+  for (size_t p = 0; p < one.pair_forces.size(); ++p) {
+    ASSERT_EQ(two.pair_forces[p].a, one.pair_forces[p].a) << p;
+    ASSERT_EQ(two.pair_forces[p].b, one.pair_forces[p].b) << p;
+    ASSERT_EQ(two.pair_forces[p].force_on_a_N, one.pair_forces[p].force_on_a_N) << p;
+    ASSERT_EQ(two.pair_forces[p].branch_m, one.pair_forces[p].branch_m) << p;
+  }
+}
+
 }  // namespace
 }  // namespace sfrscc::core
