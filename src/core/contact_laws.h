@@ -151,32 +151,42 @@ inline double kelvin_wall_force_N(const KelvinParams& p, double k_a, double past
 struct BinghamStep {
   double k_N_per_m = 0, bond_N = 0, tension_limit_N = 0;
   double flexibility_m_per_N = 0;  // 1/(k + C/dt): backward-Euler flow of slider || dashpot
+  double c_over_dt_N_per_m = 0;    // C/dt, for a contact whose spring is a share of k
   bool adhesive = false;           // tension_fraction > 0
   BinghamStep(const BinghamParams& p, double dt_s)
       : k_N_per_m(p.k_num_N_per_m),
         bond_N(p.bond_n_N),
         tension_limit_N(p.tension_fraction * p.bond_n_N),
         flexibility_m_per_N(1.0 / (p.k_num_N_per_m + p.c_n_N_s_per_m / dt_s)),
+        c_over_dt_N_per_m(p.c_n_N_s_per_m / dt_s),
         adhesive(p.tension_fraction > 0.0) {}
 };
 
-inline double bingham_normal_force_N(const BinghamStep& s, double overlap_m, double& plastic_m) {
-  const double trial = s.k_N_per_m * (overlap_m - plastic_m);
+// spring_share in (0, 1]: the contact's spring is spring_share k (the fibre's film spring shared
+// by its members in the film, core/pair_laws.h), its flow 1/(spring_share k + C/dt); 1 gives the
+// bits of the unshared element.
+inline double bingham_normal_force_N(const BinghamStep& s, double overlap_m, double& plastic_m,
+                                     double spring_share = 1.0) {
+  const bool shared = spring_share != 1.0;
+  const double k = shared ? spring_share * s.k_N_per_m : s.k_N_per_m;
+  const double trial = k * (overlap_m - plastic_m);
   double f = trial;
   // Implicit (backward Euler) flow of the slider || dashpot unit: unconditionally stable.
   if (trial > s.bond_N) {
-    const double du = (trial - s.bond_N) * s.flexibility_m_per_N;
+    const double flex = shared ? 1.0 / (k + s.c_over_dt_N_per_m) : s.flexibility_m_per_N;
+    const double du = (trial - s.bond_N) * flex;
     plastic_m += du;
-    f = trial - s.k_N_per_m * du;
+    f = trial - k * du;
   } else if (trial < -s.tension_limit_N) {
     if (!s.adhesive) {
       // No adhesion: the paste lets go, the slider follows the surface.
       plastic_m = overlap_m;
       f = 0.0;
     } else {
-      const double du = (trial + s.tension_limit_N) * s.flexibility_m_per_N;
+      const double flex = shared ? 1.0 / (k + s.c_over_dt_N_per_m) : s.flexibility_m_per_N;
+      const double du = (trial + s.tension_limit_N) * flex;
       plastic_m += du;
-      f = trial - s.k_N_per_m * du;
+      f = trial - k * du;
     }
   }
   return f;
@@ -188,22 +198,23 @@ inline double bingham_normal_force_N(const BinghamParams& p, double overlap_m, d
 
 // Clump–clump and clump–wall (Table 3): the paste film of thickness p.paste_film_m, a Bingham
 // element (slider in h) while it is squeezed (steel overlap + film > 0), then the steel's hard
-// limit (k_hard, c_hard) once the steel itself overlaps, times hard_share (the member's share of
-// the fibre's limit, core/pair_laws.h). touching: the film is squeezed, which is also where the
-// member counts as near its hard limit (h.near_hard).
+// limit (k_hard, c_hard) once the steel itself overlaps. The film's spring k_num and the hard
+// limit are both taken times `share`, the member's share of its fibre's film spring and hard
+// limit (core/pair_laws.h, the shared stiff springs). touching: the film is squeezed, which is
+// also where the member counts towards that share (h.near_hard).
 inline double film_then_steel_force_N(const BinghamParams& p, const BinghamStep& step, double steel_overlap_m,
-                                      double gap_rate_m_per_s, double dt_s, double hard_share, ContactHistory& h,
+                                      double gap_rate_m_per_s, double dt_s, double share, ContactHistory& h,
                                       bool& touching) {
   const double overlap_m = steel_overlap_m + p.paste_film_m;
   touching = overlap_m > 0;
   double f_n = 0;
   if (touching) {
     start_bingham_contact(h, overlap_m, gap_rate_m_per_s, dt_s);
-    f_n = bingham_normal_force_N(step, overlap_m, h.normal_plastic_m);
+    f_n = bingham_normal_force_N(step, overlap_m, h.normal_plastic_m, share);
   }
   h.near_hard = touching;
   if (steel_overlap_m > 0)
-    f_n += hard_share * (p.k_hard_N_per_m * steel_overlap_m - p.c_hard_N_s_per_m * gap_rate_m_per_s);
+    f_n += share * (p.k_hard_N_per_m * steel_overlap_m - p.c_hard_N_s_per_m * gap_rate_m_per_s);
   return f_n;
 }
 

@@ -88,26 +88,39 @@ struct LawStep {
 // The laws read a pair through an accessor `Pair` with the outer radii ra_m, rb_m (a fibre
 // member: the wire radius; a wall: 0) and, on demand, core_a_m(), core_b_m() (the elements'
 // aggregate cores), six_zone() (the pair's resolved Fig. 5 law, ball–ball only) and
-// hard_share(slot) (the member's share of its fibre's hard limit, below).
+// fibre_share(slot) (the member contact's share of its fibre's stiff springs, below).
 //
-// The shared hard limit. A fibre lying along a surface touches it with up to all its members
-// at once, and its body then sees n member springs and dashpots in parallel: the explicit step
-// needs n k dt^2/m < 4 and n c dt/m < 2, which 131 members at the shipped step break (a fibre
-// pressed flat on the formwork oscillates at 0.05-0.3 m/s instead of coming to rest). The hard
-// limit behind the paste is a penalty that keeps the steel out of cores, steel and formwork,
-// not a material constant: each fibre carries one k_hard and one c_hard per class, shared
-// equally by the members near that limit. A member's hard force is
-//   F = (k_hard delta - c_hard dS/dt) / max(1, n_a, n_b),
-// n the members of the pair's fibre(s) near a hard limit of the class at the previous step
+// The shared stiff springs. A fibre lying along a surface touches it with up to all its
+// members at once, and its body then sees n member springs and dashpots in parallel: the
+// explicit step needs n k dt^2/m < 4 and n c dt/m < 2, which 131 members at the shipped step
+// break (a fibre pressed flat on the formwork oscillates at 0.05-0.3 m/s instead of coming to
+// rest). The hard limit behind the paste (a penalty that keeps the steel out of cores, steel
+// and formwork) and the paste film's numerical spring k_num (what lets the film's rigid
+// slider be stepped explicitly) are not material constants: each fibre carries one k_hard and
+// one c_hard per class, and for clump-clump and clump-wall one k_num, shared equally by its
+// member contacts near that limit. A member contact's spring and hard force are
+//   k = k_num s,   F_hard = (k_hard delta - c_hard dS/dt) s,   s = 1 / max(1, n_a, n_b),
+// n the contacts of the pair's fibre(s) near a hard limit of the class at the previous step
 // (kHardSlot; near: the film squeezed for clump-clump and clump-wall, within a wire radius of
-// the core for ball-clump). Summed over a fibre, sum_i k_i <= k_hard and sum_i c_i <= c_hard;
-// the largest eigenvalue of a body's stiffness over its mass is at most sum_i k_i / m_i (m_i
-// the effective mass at contact i, at least the fibre's smallest, m_min), so the single-contact
-// limit of core/stable_step.h (k_hard and c_hard against m_min) bounds the fibre's hard limits.
-// The paste film's numerical springs k_num are not shared: with n members in a film they sum
-// to n k_num (2.6e5 N/m for 131 members, omega dt = 1.2 at 3.4e-5 s for a fibre on the
-// formwork: stable, but two wires stacked on the formwork couple two such films and leave
-// too little margin, tests/core/multi_member_test.cc).
+// the core for ball-clump); the paste's dashpot C_n is not shared (it is implicit in the
+// return mapping, and the film's viscous resistance grows with its area).
+// Why that bounds the step: with contact stiffnesses k_c along rows g_c (the contact's normal
+// gap rate in the bodies' velocities x), x^T K x = sum_c k_c (g_c x)^2, and with
+// (u - v)^2 <= 2u^2 + 2v^2 and (g_c,b x_b)^2 <= x_b^T M_b x_b / m_c,b (Cauchy-Schwarz, m_c,b
+// the effective mass of body b at c, at least the fibre's smallest, m_min),
+//   omega_max^2 <= max_b sum_{c at b} w_c k_c / m_c,b,   w_c = 2 between two bodies, 1 at a wall.
+// Shared, a fibre's contacts of one class sum to at most k_num + k_hard and c_hard, so each
+// class adds at most the omega^2 of its single-contact oscillator in core/stable_step.h
+// (k_num + k_hard, c_hard against m_min/2 for clump-clump, m_min at a wall): at
+// dt_safety 0.3, omega dt <= 0.6 per class, clump-clump and clump-wall together below
+// sqrt(2) 0.6 = 0.85 < 2 (the rest of the margin is ball-clump's, below). Unshared, the
+// films do not: two parallel wires on the formwork (each upper member in the films of three
+// lower ones, 391 clump-clump films over 131 on the formwork) have omega dt = 2.7 with the
+// films elastic, 2.4 flowing (the return mapping's spring at the step's Nyquist frequency,
+// 2 a k/(1 + a), a = (C_n/dt)/(k + C_n/dt)) at 3.29e-5 s, and never come to rest
+// (tests/core/multi_member_test.cc). Ball-clump shares only the hard limit: its Bingham
+// element acts in the element's whole paste layer, beyond the members the count reaches, so
+// its film springs (n k_num for n members in elements' layers) are outside this bound.
 // The count lags a step; a member reaches its hard limit from "near" (the film, 0.25 mm) in
 // more than one step unless it moves faster than film/dt (7 m/s at 3.4e-5 s). The counts are
 // integers summed with atomic adds (any order, any thread count: the same sums) and are
@@ -223,7 +236,7 @@ struct BallClumpLaw : BinghamHookeShear<BallClump> {
       c.f_n_N = bingham_normal_force_N(s.normal_bc, overlap, h.normal_plastic_m);
       h.near_hard = core_overlap > -p.rb_m;
       if (core_overlap > 0)
-        c.f_n_N += p.hard_share(kHardSlot) *
+        c.f_n_N += p.fibre_share(kHardSlot) *
                    (s.sp.ball_clump.k_hard_N_per_m * core_overlap - s.sp.ball_clump.c_hard_N_s_per_m * rate);
     }
     c.mu = core_overlap > 0 ? s.sp.mu_inner : s.sp.mu_outer;
@@ -255,7 +268,7 @@ struct ClumpClumpLaw : BinghamHookeShear<ClumpClump> {
   static NormalContact normal(const LawStep& s, const Pair& p, double dist_m, double rate, ContactHistory& h) {
     NormalContact c;
     c.f_n_N = film_then_steel_force_N(s.sp.clump_clump, s.normal_cc, p.ra_m + p.rb_m - dist_m, rate, s.dt_s,
-                                      p.hard_share(kHardSlot), h, c.touching);
+                                      p.fibre_share(kHardSlot), h, c.touching);
     c.mu = s.sp.mu_inner;
     c.lever_a_m = c.lever_b_m = 0.5 * dist_m;
     return c;
@@ -307,7 +320,7 @@ struct ClumpWallLaw : BinghamHookeShear<ClumpWall> {
   static NormalContact normal(const LawStep& s, const Pair& p, double dist_m, double rate, ContactHistory& h) {
     NormalContact c;
     c.f_n_N = film_then_steel_force_N(s.sp.clump_wall, s.normal_cw, p.ra_m - dist_m, rate, s.dt_s,
-                                      p.hard_share(kHardSlot), h, c.touching);
+                                      p.fibre_share(kHardSlot), h, c.touching);
     c.mu = s.sp.mu_inner;
     c.lever_a_m = dist_m;
     return c;

@@ -144,7 +144,8 @@ void declare_params(V& v, const SixZoneParams*) {
 // element's aggregate core, the other steel wire, the formwork) with stiffness k_hard and its
 // own dashpot c_hard, so fibres never pass through aggregates, each other or the mould. C_n is
 // the paste's (implicit in the return mapping, any value is stable); c_hard is explicit, and
-// k_hard and c_hard are shared among the fibre's members at the limit (core/pair_laws.h).
+// k_hard and c_hard, and for clump–clump and clump–wall k_num, are shared among the fibre's
+// member contacts at the limit (core/pair_laws.h).
 struct BinghamParams {
   double bond_n_N = 5.0e-5;
   double c_n_N_s_per_m = 0.02;

@@ -128,12 +128,14 @@ TEST(MultiMemberContact, FibreOnABedOfElementsComesToRest) {
   }
 }
 
-// Wire A flat on the formwork, wire B flat on A, parallel, steel on steel: 131 clump–clump
-// contacts in parallel over 131 clump–wall ones.
-// Disabled: the shared hard limit does not bring the stacked wires to rest (0.016 m/s late,
-// 7.6e-6 J gained at 0.061 N, against 120 m/s without it); the two coupled paste films'
-// springs (2 x 131 k_num) still leave too little margin at the shipped step.
-TEST(MultiMemberContact, DISABLED_ParallelWiresPressedTogetherComeToRest) {
+// Wire A flat on the formwork, wire B flat on A, parallel, steel on steel: each member of B in
+// the paste films of three members of A (391 clump-clump films) over 131 clump-wall ones. With
+// the films' springs k_num unshared, the stack's stiffest modes (B against A, in translation
+// and pitch) reach omega dt = 2.7 (films elastic) / 2.4 (flowing) at 3.29e-5 s, beyond 2: it
+// then moves at 0.016 m/s late and gains 7.6e-6 J at 0.061 N (and comes to rest at 0.8 x the
+// step, omega dt 1.9). Shared per fibre and class (core/pair_laws.h), the single-contact step
+// bounds it.
+TEST(MultiMemberContact, ParallelWiresPressedTogetherComeToRest) {
   const FibreGeometry fg = straight_fibre();
   const double rf = fg.sphere_radius_m;
   for (const double load : {0.061, 0.163}) {
@@ -154,6 +156,10 @@ TEST(MultiMemberContact, DISABLED_ParallelWiresPressedTogetherComeToRest) {
     // that releases potential energy (2e-2 m/s with no energy gained), so only the lighter load
     // is held to rest.
     expect_at_rest(r, "parallel wires", load, load < 0.1);
+    // At rest, B still lies on A: every member of B in the films of A's three nearest.
+    if (load < 0.1) {
+      EXPECT_EQ(w.contacts_of_class(PairClass::kClumpClump), 3 * M - 2);
+    }
   }
 }
 

@@ -19,7 +19,8 @@ struct TestPair {
   double core_a_m() const { return core_a; }
   double core_b_m() const { return core_b; }
   const SixZoneLaw& six_zone() const { return law; }
-  double hard_share(int) const { return 1.0; }  // one member at the hard limit
+  double share = 1.0;  // one member contact near the hard limit
+  double fibre_share(int) const { return share; }
 };
 
 // Two elements (core 4 mm, outer 7 mm and core 6 mm, outer 9 mm), or the fibre wire r_f.
@@ -28,7 +29,7 @@ TestPair pair_of(const WorldConfig& c, PairClass cls) {
   const bool member_a = cls == PairClass::kClumpClump || cls == PairClass::kClumpWall;
   const bool member_b = cls == PairClass::kBallClump || cls == PairClass::kClumpClump;
   const bool wall = cls == PairClass::kBallWall || cls == PairClass::kClumpWall;
-  TestPair p{member_a ? r_f : 7e-3, wall ? 0.0 : (member_b ? r_f : 9e-3), 4e-3, 6e-3, {}};
+  TestPair p{member_a ? r_f : 7e-3, wall ? 0.0 : (member_b ? r_f : 9e-3), 4e-3, 6e-3, {}, 1.0};
   p.law = SixZoneLaw::resolve(c.sfrscc.ball_ball, 4e-3, 7e-3, 6e-3, 9e-3);
   return p;
 }
@@ -82,6 +83,43 @@ TEST(PairLaws, ListPadCoversTheReach) {
       const double reach = visit_pair_law(model, cls, [&](auto law) { return decltype(law)::reach_m(step, p); });
       EXPECT_LE(reach, p.ra_m + p.rb_m + pad + 1e-15) << pair_class_name(cls) << " model " << int(model);
     }
+  }
+}
+
+// Clump-clump and clump-wall: n member contacts at a share 1/n of their fibre's springs (n in
+// the film) together have the stiffness of one contact, film and hard limit: the spring the
+// stable step checks (springs().k_n). Share 1 is the unshared law.
+TEST(PairLaws, FibreFilmAndHardLimitAreSharedByTheMembers) {
+  WorldConfig c;
+  const double dt = 3.4e-5;
+  const LawStep step(c, dt);
+  for (const PairClass cls : {PairClass::kClumpClump, PairClass::kClumpWall}) {
+    visit_pair_law(c.model, cls, [&](auto law) {
+      using Law = decltype(law);
+      TestPair p = pair_of(c, cls);
+      const double touch_m = p.ra_m + p.rb_m;  // steel just touching: the film squeezed whole
+      const CriticalSprings springs = Law::springs(c);
+      const BinghamParams& bp = cls == PairClass::kClumpClump ? c.sfrscc.clump_clump : c.sfrscc.clump_wall;
+      for (const int n : {1, 3, 131}) {
+        p.share = 1.0 / n;
+        // The film: stress-free at first touch, then pressed by d, elastic while n-shared
+        // k_num d stays below bond_n (d = 1e-9 m: k_num d = 2e-6 N < 2e-5 N).
+        ContactHistory h;
+        EXPECT_EQ(Law::normal(step, p, touch_m + 1e-6, 0.0, h).f_n_N, 0.0);
+        h.touching = 1;
+        const double d = 1e-9;
+        const double film_N = n * Law::normal(step, p, touch_m + 1e-6 - d, 0.0, h).f_n_N;
+        EXPECT_NEAR(film_N / d, bp.k_num_N_per_m, 1e-6 * bp.k_num_N_per_m) << pair_class_name(cls) << " n " << n;
+        // The hard limit behind it, with the film flowing at its bond.
+        ContactHistory hh;
+        hh.touching = 1;
+        hh.normal_plastic_m = bp.paste_film_m + 1e-6 - bp.bond_n_N * n / bp.k_num_N_per_m;  // film at bond
+        const double steel_m = 1e-6;
+        const double hard_N = n * Law::normal(step, p, touch_m - steel_m, 0.0, hh).f_n_N - n * bp.bond_n_N;
+        EXPECT_NEAR(hard_N / steel_m, bp.k_hard_N_per_m, 1e-6 * bp.k_hard_N_per_m) << pair_class_name(cls) << " n " << n;
+        EXPECT_EQ(springs.k_n_N_per_m, bp.k_num_N_per_m + bp.k_hard_N_per_m);
+      }
+    });
   }
 }
 

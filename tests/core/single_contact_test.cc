@@ -71,7 +71,13 @@ double slide_acceleration(double angle_deg, double* displacement_m = nullptr) {
   w.add_wall(Wall{Vec3::UnitZ(), 0.0});
   w.add_fibre(Vec3(0, 0, shape.diameter_m / 2 - 1e-8), Quat::Identity());
   w.set_time_step(2e-5);
-  w.step(2500);  // 0.05 s: the normal contacts settle
+  // The fibre is laid on the film stress-free: its weight then loads the normal springs from
+  // zero, and the normal force swings between 0 and twice its static value (the film below its
+  // bond is the spring alone) until the hard limit's dashpot damps it, e-folding time
+  // 2 m/c_hard = 42 ms at the default c_hard 0.01 N s/m. While it swings, the Coulomb cap drops
+  // with it and the fibre creeps (16 um over the first 70 ms with the films' shared spring,
+  // amplitude W cos t/(k_num + k_hard) = 0.15 um). 0.15 s: the normal contacts settle.
+  w.step(7500);
   const double x0 = w.fibres().position_m[0].x(), v0 = w.fibres().velocity_m_per_s[0].x();
   w.step(2500);
   const double v1 = w.fibres().velocity_m_per_s[0].x();
