@@ -185,76 +185,170 @@ TubeFeed::TubeFeed(const PackedBatch& batch, const std::vector<uint32_t>& order,
   // The column's lowest layer, ordered by the floor it was packed on, is looser than its bulk
   // (a 40 mm tiny-scene column delivered 2-5 % less than rho V with it): the stream starts one
   // largest diameter up, in the bulk of the packing, and that layer is never poured. Its top is
-  // loose too (the last layer on a rough surface): it must reach one largest diameter above
-  // the stop.
-  const double skip_m = element_grid_cell_m(set);
-  const double need_m = skip_m + stop_m + element_grid_cell_m(set);
-  if (batch.top_z_m < need_m) {
+  // loose too (the last layer on a rough surface): the bodies kept end one largest diameter
+  // below the column's top.
+  const double d_max = element_grid_cell_m(set), skip_m = d_max;
+  const auto too_short = [&](double need_m) {
     std::ostringstream msg;
     msg << "scenario " << scenario_name << ": feed tube: the packed column is " << batch.top_z_m * 1e3
         << " mm high, the pour needs " << need_m * 1e3 << " mm (inlet.fill_excess or pour_volume_l too large for the"
         << " reserve the batch is drawn with)";
-    throw std::invalid_argument(msg.str());
-  }
-  // Release order: rising height, ties by the packing order (a total order: deterministic).
+    return std::invalid_argument(msg.str());
+  };
+  if (batch.top_z_m < skip_m + stop_m + d_max) throw too_short(skip_m + stop_m + d_max);
+  // Rising height, ties by the packing order (a total order: deterministic).
   std::vector<size_t> by_height(order.size());
   std::iota(by_height.begin(), by_height.end(), size_t(0));
   std::stable_sort(by_height.begin(), by_height.end(), [&](size_t a, size_t b) {
     return batch.element_position_m[a].z() < batch.element_position_m[b].z();
   });
-  // Kept first, in release order; the skipped floor layer and the reserve above the stop after.
-  std::vector<uint32_t> rest;
+  // A fibre is released by its highest member (the class comment): the fibres whose centroid
+  // lies above the floor layer, in rising height of that member, ties by the packing order.
+  std::vector<double> fibre_top_m(batch.fibre_position_m.size());
+  std::vector<size_t> fibres;
+  for (size_t f = 0; f < fibre_top_m.size(); ++f) {
+    const core::Mat3 R = batch.fibre_orientation[f].toRotationMatrix();
+    double arm_high = -std::numeric_limits<double>::infinity();
+    for (const Vec3& m : fibre.member_m) arm_high = std::max(arm_high, (R * m).z());
+    fibre_top_m[f] = batch.fibre_position_m[f].z() - skip_m + (fibre.member_m.empty() ? 0.0 : arm_high);
+    if (batch.fibre_position_m[f].z() - skip_m >= 0) fibres.push_back(f);
+  }
+  std::stable_sort(fibres.begin(), fibres.end(), [&](size_t a, size_t b) { return fibre_top_m[a] < fibre_top_m[b]; });
+  // rho_bulk and the solid fraction: the packing's own, away from the floor and the loose top,
+  // in the middle half of the height the stop volume fills at the plug's geometry (stop_m).
+  const double lo = 0.25 * stop_m, hi = 0.75 * stop_m, slab_m3 = area_m2_ * (hi - lo);
+  double solid = 0, slab_mass = 0;
   for (size_t n : by_height) {
     const double zeta = batch.element_position_m[n].z() - skip_m;
-    if (zeta >= 0 && zeta <= stop_m) {
+    if (zeta < lo || zeta >= hi) continue;
+    const double R = set.outer_radius_m[order[n]];
+    solid += 4.0 / 3.0 * core::kPi * R * R * R;
+    slab_mass += set.mass_kg[order[n]];
+  }
+  for (const Vec3& x : batch.fibre_position_m) {
+    const double zeta = x.z() - skip_m;
+    if (zeta >= lo && zeta < hi) slab_mass += fibre.mass_kg;
+  }
+  solid_fraction_ = solid / slab_m3;
+  bulk_density_kg_per_m3_ = slab_mass / slab_m3;
+  // Kept: elements and fibres merged by rising release height (an element's centre, a fibre's
+  // highest member; an element first at a tie) while M_(k-1) + m_k / 2, the mass below a body
+  // and half its own, is within the stop mass: the pour is the stop mass within half a body.
+  // An element's own due mass mu_k counts the kept elements only (the fibres are metered by
+  // what is released of them, TubeFeed::release).
+  const double stop_kg = bulk_density_kg_per_m3_ * stop_volume_m3;
+  std::vector<char> kept(order.size(), 0);
+  size_t ie = 0, jf = 0;
+  while (ie < by_height.size() && batch.element_position_m[by_height[ie]].z() - skip_m < 0) ++ie;
+  double mass_below_kg = 0, highest_kept_m = 0, elements_below_kg = 0;
+  bool reached = false;
+  for (;;) {
+    const double ze = ie < by_height.size() ? batch.element_position_m[by_height[ie]].z() - skip_m
+                                            : std::numeric_limits<double>::infinity();
+    const double zf = jf < fibres.size() ? fibre_top_m[fibres[jf]] : std::numeric_limits<double>::infinity();
+    if (std::isinf(ze) && std::isinf(zf)) break;  // the column ran out below the stop mass
+    const bool element = ze <= zf;
+    const double zeta = element ? ze : zf;
+    const double m = element ? set.mass_kg[order[by_height[ie]]] : fibre.mass_kg;
+    const double due_kg = mass_below_kg + 0.5 * m;
+    if (due_kg > stop_kg) {
+      reached = true;
+      break;
+    }
+    if (element) {
+      const size_t n = by_height[ie++];
+      kept[n] = 1;
       release_order_.push_back(order[n]);
+      element_due_kg_.push_back(elements_below_kg + 0.5 * m);
+      elements_below_kg += m;
       element_zeta_m_.push_back(zeta);
       element_offset_m_.push_back(batch.element_position_m[n] - Vec3(0, 0, skip_m));
     } else {
-      rest.push_back(order[n]);
+      const size_t f = fibres[jf++];
+      fibre_zeta_m_.push_back(zeta);
+      fibre_offset_m_.push_back(batch.fibre_position_m[f] - Vec3(0, 0, skip_m));
+      fibre_orientation_.push_back(batch.fibre_orientation[f]);
     }
+    highest_kept_m = zeta;
+    mass_below_kg += m;
   }
-  release_order_.insert(release_order_.end(), rest.begin(), rest.end());
-  std::vector<size_t> fibres(batch.fibre_position_m.size());
-  std::iota(fibres.begin(), fibres.end(), size_t(0));
-  std::stable_sort(fibres.begin(), fibres.end(),
-                   [&](size_t a, size_t b) { return batch.fibre_position_m[a].z() < batch.fibre_position_m[b].z(); });
-  for (size_t f : fibres) {
-    const double zeta = batch.fibre_position_m[f].z() - skip_m;
-    if (zeta < 0) continue;
-    if (zeta > stop_m) break;
-    fibre_zeta_m_.push_back(zeta);
-    fibre_offset_m_.push_back(batch.fibre_position_m[f] - Vec3(0, 0, skip_m));
-    fibre_orientation_.push_back(batch.fibre_orientation[f]);
-  }
-  // The packing's own density, away from the floor and the loose top: the middle half of the
-  // kept column.
-  const double lo = 0.25 * stop_m, hi = 0.75 * stop_m, slab_m3 = area_m2_ * (hi - lo);
-  double solid = 0, mass = 0;
-  for (size_t n = 0; n < element_zeta_m_.size(); ++n) {
-    if (element_zeta_m_[n] < lo || element_zeta_m_[n] >= hi) continue;
-    const double R = set.outer_radius_m[release_order_[n]];
-    solid += 4.0 / 3.0 * core::kPi * R * R * R;
-    mass += set.mass_kg[release_order_[n]];
-  }
-  for (double z : fibre_zeta_m_)
-    if (z >= lo && z < hi) mass += fibre.mass_kg;
-  solid_fraction_ = solid / slab_m3;
-  bulk_density_kg_per_m3_ = mass / slab_m3;
+  // A column looser than the reserve it was drawn with reaches the stop mass only in its loose
+  // top layer, or not at all.
+  if (!reached || skip_m + highest_kept_m + d_max > batch.top_z_m) throw too_short(skip_m + highest_kept_m + d_max);
+  // Release order: the kept elements first (rising zeta), the skipped floor layer and the
+  // reserve above the stop after.
+  for (size_t n : by_height)
+    if (!kept[n]) release_order_.push_back(order[n]);
+  // The smoothed mass profiles on bins of b = w / 16, w the tube's diameter (the class comment),
+  // from every body of the column above its poured bottom (kept or not, so that a profile does
+  // not end at the stop): G_i = M(i b), the mass below i b; S_i the mean of G_j over
+  // |j - i| <= 8 (the window shrunk symmetrically at the ends), kept non-decreasing. The
+  // elements' alone (profile_kg_, for the advance) and with the fibres at their release height
+  // (total_profile_kg_, for the column's speed).
+  const double window_m = 2.0 * radius_m_;
+  bin_m_ = window_m / 16.0;
+  const size_t bins = size_t(std::ceil(std::max(batch.top_z_m - skip_m, bin_m_) / bin_m_)) + 1;
+  std::vector<double> in_bin_kg(bins, 0.0);
+  const auto add = [&](double zeta, double m) {
+    if (zeta >= 0) in_bin_kg[std::min(bins - 1, size_t(std::ceil(zeta / bin_m_)))] += m;  // counted at the bin's top
+  };
+  for (size_t n = 0; n < order.size(); ++n) add(batch.element_position_m[n].z() - skip_m, set.mass_kg[order[n]]);
+  const auto smoothed = [&](const std::vector<double>& in_bin) {
+    std::vector<double> below(bins, 0.0), out(bins, 0.0);
+    for (size_t i = 0; i < bins; ++i) below[i] = (i ? below[i - 1] : 0.0) + in_bin[i];
+    constexpr size_t kHalfWindowBins = 8;
+    for (size_t i = 0; i < bins; ++i) {
+      const size_t k = std::min({kHalfWindowBins, i, bins - 1 - i});
+      double sum = 0;
+      for (size_t j = i - k; j <= i + k; ++j) sum += below[j];
+      out[i] = std::max(i ? out[i - 1] : 0.0, sum / double(2 * k + 1));
+    }
+    return out;
+  };
+  profile_kg_ = smoothed(in_bin_kg);
+  for (size_t f : fibres) add(fibre_top_m[f], fibre.mass_kg);
+  total_profile_kg_ = smoothed(in_bin_kg);
+}
+
+double TubeFeed::travel_m(double m_kg) const {
+  const double mean_kg_per_m = bulk_density_kg_per_m3_ * area_m2_;
+  if (profile_kg_.empty() || !(mean_kg_per_m > 0)) return mean_kg_per_m > 0 ? m_kg / mean_kg_per_m : 0.0;
+  // The first bin whose S exceeds m: d lies in the bin below it (none: S_0, the mass at the
+  // poured bottom itself, exceeds m, and d = 0).
+  const size_t i = size_t(std::upper_bound(profile_kg_.begin(), profile_kg_.end(), m_kg) - profile_kg_.begin());
+  if (i == 0 || m_kg <= 0) return 0.0;
+  if (i == profile_kg_.size()) return double(i - 1) * bin_m_ + (m_kg - profile_kg_.back()) / mean_kg_per_m;
+  return (double(i - 1) + (m_kg - profile_kg_[i - 1]) / (profile_kg_[i] - profile_kg_[i - 1])) * bin_m_;
+}
+
+double TubeFeed::mass_per_height_kg_per_m(double d_m) const {
+  const double mean_kg_per_m = bulk_density_kg_per_m3_ * area_m2_;
+  const size_t i = d_m >= 0 ? size_t(d_m / bin_m_) : 0;
+  if (total_profile_kg_.empty() || i + 1 >= total_profile_kg_.size()) return mean_kg_per_m;
+  const double slope = (total_profile_kg_[i + 1] - total_profile_kg_[i]) / bin_m_;
+  return slope > 0 ? slope : mean_kg_per_m;
 }
 
 void TubeFeed::release(double t_s, const InletControl& inlet, double height_m, const Eigen::Vector2d& footprint_m,
                        const core::ElementSet& set, core::World& world, size_t& elements_released,
                        int& fibres_released) const {
-  const double d = travel_m(t_s, inlet);
-  const bool elements_due = elements_released < element_zeta_m_.size() && element_zeta_m_[elements_released] <= d;
+  // Metered by mass (the class comment): the elements' share of the scheduled mass is what the
+  // fibres released leave of rho_bulk V(t); element k is due once it reaches mu_k, the column
+  // has advanced d(t) = S^-1(that share), and a fibre is due once its highest member is below it.
+  const double fibres_kg = double(fibres_released) * world.fibre_geometry().mass_kg;
+  const double elements_kg = scheduled_mass_kg(t_s, inlet) - fibres_kg;
+  const double d = travel_m(elements_kg);
+  const auto element_due = [&](size_t k) { return element_due_kg_[k] <= elements_kg; };
+  const bool elements_due = elements_released < element_zeta_m_.size() && element_due(elements_released);
   const bool fibres_due =
       size_t(fibres_released) < fibre_zeta_m_.size() && fibre_zeta_m_[size_t(fibres_released)] <= d;
   if (!elements_due && !fibres_due) return;
   const InletState now = inlet.state_at(t_s);
   Eigen::Vector2d c = now.centre_m;
   for (int a = 0; a < 2; ++a) c[a] = std::clamp(c[a], radius_m_, std::max(radius_m_, footprint_m[a] - radius_m_));
-  const Vec3 v(now.velocity_m_per_s.x(), now.velocity_m_per_s.y(), -now.effective_rate_m3_per_s() / area_m2_);
+  // The column's speed u = rho_bulk Q / S'(d), the rate of d(t).
+  const double u = bulk_density_kg_per_m3_ * now.effective_rate_m3_per_s() / mass_per_height_kg_per_m(d);
+  const Vec3 v(now.velocity_m_per_s.x(), now.velocity_m_per_s.y(), -u);
   auto at = [&](const Vec3& offset) { return Vec3(c.x() + offset.x(), c.y() + offset.y(), height_m + offset.z() - d); };
   // The released bodies the ones due could meet: everything above the lowest pose due, less
   // the reach of a fibre or an element.
@@ -277,7 +371,7 @@ void TubeFeed::release(double t_s, const InletControl& inlet, double height_m, c
   // or once it lags its crossing by the longer of a fibre and an element: a stream that has
   // piled up to the outlet must go on.
   const double max_lag_m = std::max(2.0 * fg.bounding_radius_m, d_max);
-  while (elements_released < element_zeta_m_.size() && element_zeta_m_[elements_released] <= d) {
+  while (elements_released < element_zeta_m_.size() && element_due(elements_released)) {
     const uint32_t idx = release_order_[elements_released];
     const Vec3 x = at(element_offset_m_[elements_released]);
     const double rc = set.core_radius_m[idx], R = set.outer_radius_m[idx];

@@ -36,6 +36,30 @@ time: {dt_s: auto, max_time_s: 0.6, settle_kinetic_energy_J: 2.0e-6, settle_hold
 output: {snapshot_period_s: 0.02, images: false, grid: [2, 2, 2], xdmf: false}
 )";
 
+// The scene of the mass and solid-fraction checks: the same mould and tube with a polydisperse
+// gradation (cores 2-4.5 mm, mass-uniform, in a 0.5 mm paste layer: 1,222 elements poured, the
+// largest 0.1 g, 1.4 % of a tenth of the pour), so that half an element is within the 2 % at a
+// tenth and the packing does not form the layers of near-monosized spheres; 50 fibres in the
+// batch (16 poured: no more fit among these cores); the outlet 110 mm above the floor, clear
+// of the heap the pour raises under it (at 70 mm the stream piles up to the outlet and waits in
+// the column at the end of the pour: TubeFeed::release).
+constexpr const char* kMassScenario = R"(
+name: feed_mass
+seed: 7
+mix: {cement_kg_per_m3: 425, sand_0_5_kg_per_m3: 1325, sand_5_10_kg_per_m3: 1500, gravel_10_20_kg_per_m3: 0,
+      water_kg_per_m3: 200, superplasticizer_kg_per_m3: 4.5, activator_kg_per_m3: 5.85, fibres_kg_per_m3: 60}
+gradation:
+  fractions:
+    - {name: sand, d_min_mm: 2, d_max_mm: 4.5, mix_component: sand_5_10, density_kg_per_m3: 2650, distribution: mass_uniform}
+  paste_layer_mm: 0.5
+fibre: {shape: straight, length_mm: 20, diameter_mm: 0.75, spheres: 21, count: 50}
+formwork: {size_mm: [40, 40, 40], open_top: true}
+inlet: {feed: tube, centre_mm: [20, 20], height_mm: 110, radius_mm: 18, flow_rate_l_per_s: 0.4,
+        schedule: [{t_s: 0.06, rate_l_per_s: 0.2}], fill_excess: 0.05}
+time: {dt_s: auto, max_time_s: 0.6, settle_kinetic_energy_J: 2.0e-6, settle_hold_s: 0.02}
+output: {snapshot_period_s: 0.02, images: false, grid: [2, 2, 2], xdmf: false}
+)";
+
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
@@ -66,85 +90,99 @@ struct Observed {
   int64_t steps = 0;
 };
 
-const Observed& observed_pour() {
-  static const Observed o = [] {
-    Observed o;
-    const io::Scenario s = io::parse_scenario(kFeedScenario, "feed.yaml");
-    Cast cast(s, io::to_yaml(s));
-    const int64_t every = cast.pour_every_steps();
-    size_t fibres_seen = 0;
-    while (cast.progress().phase == CastPhase::kFilling && !cast.done()) {
-      cast.advance(every);
-      const double t = cast.world().time_s();
-      o.time_s.push_back(t);
-      o.mass_kg.push_back(world_mass_kg(cast));
-      o.solid_m3.push_back(world_solid_m3(cast));
-      // The bodies of this check entered at the last aligned step, one step before t.
-      o.inlet_volume_m3.push_back(cast.inlet().poured_volume_m3(t - every * cast.time_step_s()));
-      for (; fibres_seen < cast.world().fibres().size(); ++fibres_seen)
-        o.fibre_direction_at_release.push_back(cast.world().fibre_direction(uint32_t(fibres_seen)));
-    }
-    const TubeFeed* tube = cast.tube_feed();
-    EXPECT_NE(tube, nullptr);
-    o.bulk_density = tube->bulk_density_kg_per_m3();
-    o.solid_fraction = tube->solid_fraction();
-    o.stop_volume_m3 = 0.040 * 0.040 * 0.040 * 1.05;
-    o.elements_to_pour = tube->elements_to_release();
-    o.fibres_to_pour = tube->fibres_to_release();
-    o.steps = cast.world().step_count();
-    return o;
-  }();
+Observed observe(const char* scenario_text) {
+  Observed o;
+  const io::Scenario s = io::parse_scenario(scenario_text, "feed.yaml");
+  Cast cast(s, io::to_yaml(s));
+  const int64_t every = cast.pour_every_steps();
+  size_t fibres_seen = 0;
+  while (cast.progress().phase == CastPhase::kFilling && !cast.done()) {
+    cast.advance(every);
+    const double t = cast.world().time_s();
+    o.time_s.push_back(t);
+    o.mass_kg.push_back(world_mass_kg(cast));
+    o.solid_m3.push_back(world_solid_m3(cast));
+    // The bodies of this check entered at the last aligned step, one step before t.
+    o.inlet_volume_m3.push_back(cast.inlet().poured_volume_m3(t - every * cast.time_step_s()));
+    for (; fibres_seen < cast.world().fibres().size(); ++fibres_seen)
+      o.fibre_direction_at_release.push_back(cast.world().fibre_direction(uint32_t(fibres_seen)));
+  }
+  const TubeFeed* tube = cast.tube_feed();
+  EXPECT_NE(tube, nullptr);
+  o.bulk_density = tube->bulk_density_kg_per_m3();
+  o.solid_fraction = tube->solid_fraction();
+  const auto& size = s.formwork.size_m;
+  o.stop_volume_m3 = size[0] * size[1] * size[2] * (1.0 + s.inlet.fill_excess);
+  o.elements_to_pour = tube->elements_to_release();
+  o.fibres_to_pour = tube->fibres_to_release();
+  o.steps = cast.world().step_count();
   return o;
 }
 
-// The mass in the cast follows rho_bulk V(t), V the inlet's delivered volume (through the rate
-// change), within 2 % once a tenth of the pour is in, and the whole pour is the stop volume's
-// mass. Pouring the column's floor layer (looser than its bulk) read 0.92-0.98 here.
-// Breaking the plug speed (u = Q / (2A)) or releasing a fibre by its lowest sphere fails this.
-// Disabled: the scene cannot resolve 2 %. Its 4-5 mm cores in a 1 mm paste layer are nearly one
-// size, and in a tube five diameters wide they pack in layers (the solid fraction of slabs half a
-// diameter thick reads 0.40-0.73 along the column), so the mass whose centres have crossed the
-// plane reads 0.97-1.11 rho V after the first tenth (25 elements then, one of them 4 %) and is
-// within 3 % only after half the pour. At the protocol's own scale the feed is not within 2 %
-// either: replaying C1's packed column (1,439 elements kept, 80 mm tube) gives 1.065 rho V at a
-// tenth and 1.034 after half, because the column packed under gravity in the tube is looser in
-// its top ~250 mm (solid fraction 0.60-0.62 against 0.645 below, where the wall carries the
-// weight: Janssen), and the kept column reaches into that top. To be solved in the feed (a reserve
-// above the kept column of a few tube diameters, or the release metered by mass), then checked
-// here on a polydisperse scene of several hundred elements.
-TEST(TubeFeed, DISABLED_MassDeliveredFollowsTheSchedule) {
-  const Observed& o = observed_pour();
+const Observed& observed_pour() {
+  static const Observed o = observe(kFeedScenario);
+  return o;
+}
+
+const Observed& observed_mass_pour() {
+  static const Observed o = observe(kMassScenario);
+  return o;
+}
+
+// The mass in the cast follows rho_bulk V(t), V the inlet's delivered volume up to the stop
+// volume (through the rate change), within 2 % once a tenth of the pour is in, and the whole
+// pour is the stop volume's mass. The feed meters its elements by mass (TubeFeed): this scene
+// reads 1.005, 0.999, 0.999, 1.000 rho V at a tenth, a quarter, half and three quarters of the
+// pour. Releasing what crosses a plane carried at Q/A (the column's own mass profile, fibres by
+// their centroid) reads 1.024, 1.021, 1.023 (the column's dense lower part), then 0.923 at
+// three quarters (elements waiting behind fibres sunk into their place), and 1.010 at the end.
+//
+// The stream's solid fraction at the outlet: the solid volume that entered over a quarter of
+// the pour (by delivered volume), over the bulk volume the inlet delivered meanwhile, is the
+// packing's (measured in the column's middle) within 5 %. This scene reads 1.010, 0.997, 1.000,
+// 0.986; the plane carried at Q/A reads 1.023, 1.023, 0.718, 0.453.
+// One test for both (one pour: each test is a process of its own, and this scene takes 30-40 s).
+TEST(TubeFeed, MassAndSolidFractionFollowTheSchedule) {
+#if defined(__SANITIZE_ADDRESS__)
+  // 36 s in Release, 747 s under ASan+UBSan: the sanitizers see the feed's code in the other
+  // TubeFeed tests, which pour the same way on a smaller scene.
+  GTEST_SKIP() << "the 1,222-element pour is checked in the release build";
+#endif
+  const Observed& o = observed_mass_pour();
   ASSERT_GT(o.time_s.size(), 20u);
   std::printf("tube feed: %zu elements, %d fibres poured in %lld steps; bulk density %.0f kg/m3, solid fraction %.3f\n",
               o.elements_to_pour, o.fibres_to_pour, static_cast<long long>(o.steps), o.bulk_density, o.solid_fraction);
+  // The ratio at a tenth, a quarter, half and three quarters of the pour, for the log.
+  for (double part : {0.1, 0.25, 0.5, 0.75}) {
+    size_t k = 0;
+    while (k + 1 < o.time_s.size() && o.inlet_volume_m3[k] < part * o.stop_volume_m3) ++k;
+    std::printf("mass / (rho V) at %.2f of the pour: %.4f\n", part, o.mass_kg[k] / (o.bulk_density * o.inlet_volume_m3[k]));
+  }
+  std::printf("mass at the end / (rho V_stop): %.4f\n", o.mass_kg.back() / (o.bulk_density * o.stop_volume_m3));
   int checked = 0;
   for (size_t k = 0; k + 1 < o.time_s.size(); ++k) {
     if (o.inlet_volume_m3[k] < 0.1 * o.stop_volume_m3) continue;
-    const double expected = o.bulk_density * o.inlet_volume_m3[k];
+    // The schedule ends at the stop volume (the inlet's record does not).
+    const double expected = o.bulk_density * std::min(o.inlet_volume_m3[k], o.stop_volume_m3);
     EXPECT_NEAR(o.mass_kg[k] / expected, 1.0, 0.02) << "at t = " << o.time_s[k] << " s";
     ++checked;
   }
   EXPECT_GT(checked, 10);
   EXPECT_NEAR(o.mass_kg.back() / (o.bulk_density * o.stop_volume_m3), 1.0, 0.02);
-}
 
-// The stream's solid fraction at the outlet: the solid volume that crossed the outlet plane
-// over a stretch of the pour, over the bulk volume the inlet delivered meanwhile, is the
-// packing's (measured in the column's middle) within 5 %, over each quarter of the pour.
-// Disabled: over fifths of this pour (about 50 elements each, 1.5 element diameters of column)
-// the ratio reads 0.93-1.06, the layering of this scene's packing (see the test above), and
-// 0.73 over the fifth in which the stream, piled up under the outlet, waits in the column
-// (TubeFeed::release). At C1's scale the same replay reads 0.99-1.01 over fifths.
-TEST(TubeFeed, DISABLED_StreamLeavesTheOutletAtThePackingsSolidFraction) {
-  const Observed& o = observed_pour();
+  // The solid fraction, over quarters of the delivered volume.
   const size_t n = o.time_s.size();
-  ASSERT_GT(n, 20u);
   EXPECT_GT(o.solid_fraction, 0.40);
   EXPECT_LT(o.solid_fraction, 0.66);
-  for (int q = 1; q < 4; ++q) {
-    const size_t a = n * size_t(q) / 5, b = n * size_t(q + 1) / 5;
+  // Quarters of the delivered volume (the pour checks in time are not: the rate halves).
+  size_t a = 0;
+  for (int q = 1; q <= 4; ++q) {
+    size_t b = a;
+    while (b + 1 < n && o.inlet_volume_m3[b] < 0.25 * q * o.stop_volume_m3) ++b;
     const double phi = (o.solid_m3[b] - o.solid_m3[a]) / (o.inlet_volume_m3[b] - o.inlet_volume_m3[a]);
+    std::printf("quarter %d (checks %zu-%zu): solid fraction / the packing's %.4f\n", q, a, b, phi / o.solid_fraction);
     EXPECT_NEAR(phi / o.solid_fraction, 1.0, 0.05) << "over checks " << a << "-" << b;
+    a = b;
   }
 }
 
