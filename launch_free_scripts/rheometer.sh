@@ -3,21 +3,21 @@
 # sfrscc_rheometer, one run after the other:
 #   reference   the shipped scenario (scenarios/rheometer.yaml) as it is;
 #   calibrate   the rows of the concrete rheology map: the reference mix with raw contact laws (the
-#               paste bridge's yield stress B and the element shear dashpot C_s, the sliders' bond_s
-#               at 1.97e-3 N) around a base point, each read back by the rheometer, written
-#               as the calibration table (default src/sim/concrete_rheology_map.csv, compiled into
-#               the programs; rebuild after it changes);
+#               paste bridge's yield stress B and the element-element normal dashpot C_n; the
+#               sliders' bond_s 1.97e-3 N and the shear dashpot C_s 0.545 N s/m shared), each read
+#               back by the rheometer, written as the calibration table (default
+#               src/sim/concrete_rheology_map.csv, compiled in; rebuild after it changes);
 #   grid        the acceptance grid of stated concrete rheologies (contact.concrete_yield_stress_Pa
 #               15/35/80 Pa x contact.concrete_plastic_viscosity_Pa_s 30/60/120 Pa s, through the
 #               map), with the readback table (ratios; acceptance +-20 % and +-30 %).
 # usage: launch_free_scripts/rheometer.sh [--out DIR] [--threads N] [--only reference|calibrate|grid]
-#        [--reduced-cell N] [--tau0 "15 35 80"] [--mu-p "30 60 120"] [--rows "B:CS ..."]
+#        [--reduced-cell N] [--tau0 "15 35 80"] [--mu-p "30 60 120"] [--rows "B:CN ..."]
 #        [--table FILE] [--from-runs "DIR ..."] [--fibres]
 # --from-runs: calibrate writes the table from these earlier runs' folders (raw-mode runs of the
 # map's protocol) instead of running the rows.
 # calibrate and grid use the map's protocol: normal stresses 100/300 Pa, shear rates
 # 2/1/0.5 1/s, 5 strain units per point after 1 of transient (PROTOCOL below). Without --only,
-# all three run in that order. Cost on one core: a 5 D cell about 4 min per run, a 10 D cell
+# all three run in that order. Cost on one core: a 5 D cell 2-4 min per run, a 10 D cell
 # (--reduced-cell 0) about ten times that.
 set -eo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -30,11 +30,12 @@ fibres=false
 from_runs=""
 reduced=5
 table="$SFRSCC_SRC/src/sim/concrete_rheology_map.csv"
-# The base point of the map: the bridge at the paste's tau0 15 Pa and the Love-Weber estimates of
-# tau0 15 Pa, mu_p 120 Pa s for this mix (bond_s 1.967e-3 N, C_s 0.5449 N s/m); steps around it
-# in the bridge's yield stress B and in C_s.
+# The rows of the map: the sliders at the Love-Weber estimates of tau0 15 Pa, mu_p 120 Pa s for
+# this mix (bond_s 1.967e-3 N, C_s 0.5449 N s/m), shared; the controls B (the bridge's yield
+# stress: its attraction F_B1 is proportional to it) and C_n over the rows, B:C_n.
 bond_s=0.001967314384993616
-rows="15:0.5448549422543614 15:0 15:2.1794197690174456 45:0.5448549422543614 5:0.5448549422543614"
+c_s=0.5448549422543614
+rows="15:2.5 15:5 15:10 750:2.5 750:5 750:10 1500:2.5 1500:5 1500:10"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -59,13 +60,13 @@ mkdir -p "$out"
 cell_args=()
 [[ "$reduced" != "0" ]] && cell_args=(--reduced-cell "$reduced")
 # scenario TAG MODE A B: the base scenario with its contact inputs replaced. MODE raw: the bridge's
-# yield stress A and C_s B on the element-element and element-formwork shear laws (bond_s as above,
-# the cohesive cap); concrete: the stated concrete yield stress A and plastic viscosity B;
+# yield stress A and the element-element C_n B (bond_s and C_s as above on the element-element and
+# element-formwork shear laws, the cohesive cap); concrete: the stated concrete yield stress A and plastic viscosity B;
 # reference: as shipped. calibrate and grid get the map's protocol.
 scenario() {
-  /usr/bin/python3 - "$base" "$out/rheometer_$1.yaml" "$@" "$fibres" "$bond_s" <<'PY'
+  /usr/bin/python3 - "$base" "$out/rheometer_$1.yaml" "$@" "$fibres" "$bond_s" "$c_s" <<'PY'
 import re, sys
-src, dst, tag, mode, a, b, fibres, bond = sys.argv[1:9]
+src, dst, tag, mode, a, b, fibres, bond, c_s = sys.argv[1:10]
 s = open(src).read()
 def sub(pattern, repl):
     global s
@@ -81,10 +82,11 @@ if mode != "reference":
     sub(r"^  paste_yield_stress_Pa:.*\n", "")
     sub(r"^  plastic_viscosity_Pa_s:.*\n", "")
 if mode == "raw":
-    sub(r"^  ball_ball: \{kelvin:", "  cohesive_shear_cap: true\n"
-        f"  tangential_ball_ball: {{bond_s_N: {bond}, c_s_N_s_per_m: {b}}}\n"
-        f"  tangential_ball_wall: {{bond_s_N: {bond}, c_s_N_s_per_m: {b}}}\n"
-        f"  ball_ball: {{bridge_yield_stress_Pa: {a}, kelvin:")
+    sub(r"^  ball_ball: \{kelvin: \{k_n_N_per_m: ([0-9.eE+-]+), c_n_N_s_per_m: [0-9.eE+-]+\}\}",
+        "  cohesive_shear_cap: true\n"
+        f"  tangential_ball_ball: {{bond_s_N: {bond}, c_s_N_s_per_m: {c_s}}}\n"
+        f"  tangential_ball_wall: {{bond_s_N: {bond}, c_s_N_s_per_m: {c_s}}}\n"
+        f"  ball_ball: {{bridge_yield_stress_Pa: {a}, kelvin: {{k_n_N_per_m: \\1, c_n_N_s_per_m: {b}}}}}")
 elif mode == "concrete":
     sub(r"^contact:.*$", f"contact:\n  concrete_yield_stress_Pa: {a}\n  concrete_plastic_viscosity_Pa_s: {b}")
 open(dst, "w").write(s)
@@ -104,8 +106,8 @@ if [[ -z "$only" || "$only" == calibrate ]]; then
     read -r -a cal <<< "$from_runs"
   else
     for row in $rows; do
-      run_one "map_bridge_${row%%:*}_cs_${row##*:}" raw "${row%%:*}" "${row##*:}"
-      cal+=("$out/map_bridge_${row%%:*}_cs_${row##*:}")
+      run_one "map_bridge_${row%%:*}_cn_${row##*:}" raw "${row%%:*}" "${row##*:}"
+      cal+=("$out/map_bridge_${row%%:*}_cn_${row##*:}")
     done
   fi
   /usr/bin/python3 - "$table" "$reduced" "$(git -C "$SFRSCC_SRC" describe --always --dirty 2>/dev/null || echo unknown)" \
@@ -136,8 +138,8 @@ with open(table, "w") as f:
 # Generated by launch_free_scripts/rheometer.sh --only calibrate on {datetime.date.today()} (program {rev}):
 # sfrscc_rheometer on launch_free_scripts/scenarios/rheometer.yaml (the reference mix's elements, no fibres,
 # seed 1, {cell}), normal stresses 100/300 Pa, shear rates 2/1/0.5 1/s, 5 strain units per point after 1
-# of transient; per row the paste bridge's yield stress and the element-element and element-formwork shear
-# dashpot C_s (the rest as the scenario, the sliders' bond_s shared, the cohesive Coulomb cap) and the readback
+# of transient; per row the paste bridge's yield stress and the element-element normal dashpot C_n (the rest as
+# the scenario, the sliders' bond_s and shear dashpot C_s shared, the cohesive Coulomb cap) and the readback
 # of analysis::read_concrete_rheology (yield stress c, pressure slope m, plastic viscosity mu_p, errors).
 {"# Tabulated with --from-runs from runs of these scenarios made beforehand (same protocol and cell); the" + chr(10) +
  "# readback is the tabulating program's (sfrscc_rheometer --readback-of)." + chr(10) if origin else ""}bond_s_N,c_s_N_s_per_m,c_n_N_s_per_m,bridge_yield_stress_Pa,cohesive_shear_cap,yield_stress_Pa,yield_stress_se_Pa,pressure_slope,plastic_viscosity_Pa_s,plastic_viscosity_se_Pa_s,steady_points,points,cell_width_m,wall_slip_max_fraction_of_V

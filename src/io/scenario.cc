@@ -262,9 +262,10 @@ class MapReader {
     int line;
   };
 
+  // keys: a section's declared keys (keys_of), kept for the reader's whole life.
   MapReader(const std::string& file, const YAML::Node& node, std::string path, int line,
-            std::vector<std::string> keys)
-      : file_(file), path_(std::move(path)), line_(line), keys_(std::move(keys)) {
+            const std::vector<std::string>& keys)
+      : file_(file), path_(std::move(path)), line_(line), keys_(keys) {
     if (node.IsNull()) return;  // "section:" with nothing: all defaults
     for (auto it = node.begin(); it != node.end(); ++it) {
       const int key_line = line_of(it->first, line_);
@@ -311,7 +312,7 @@ class MapReader {
   std::string file_;
   std::string path_;
   int line_;
-  std::vector<std::string> keys_;
+  const std::vector<std::string>& keys_;
   std::vector<Entry> entries_;
 };
 
@@ -387,7 +388,8 @@ std::size_t list_size(const L& list) {
 template <class S>
 void declare_of(S& visitor);  // forward: declare_params for the visitor's struct
 
-// The keys a section declares, in declaration order (the reader refuses any other).
+// The keys a section declares, in declaration order (the reader refuses any other): listed
+// once per section type, not per section read.
 struct KeyLister {
   std::vector<std::string> keys;
   template <class M, class... Rest>
@@ -421,15 +423,21 @@ struct KeyLister {
 };
 
 template <class S>
-std::vector<std::string> keys_of() {
-  KeyLister lister;
-  declare_params(lister, static_cast<const S*>(nullptr));
-  return lister.keys;
+const std::vector<std::string>& keys_of() {
+  static const std::vector<std::string> keys = [] {
+    KeyLister lister;
+    declare_params(lister, static_cast<const S*>(nullptr));
+    return lister.keys;
+  }();
+  return keys;
 }
 
-std::vector<std::string> kelvin_keys() {
-  std::vector<std::string> keys = keys_of<core::KelvinParams>();
-  for (std::string& key : keys_of<core::KelvinTiming>()) keys.push_back(std::move(key));
+const std::vector<std::string>& kelvin_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> both = keys_of<core::KelvinParams>();
+    for (const std::string& key : keys_of<core::KelvinTiming>()) both.push_back(key);
+    return both;
+  }();
   return keys;
 }
 
@@ -707,9 +715,9 @@ class Reader {
   }
 
   template <class T>
-  void read_into(T& target, const MapReader::Entry& entry, std::vector<std::string> keys) {
+  void read_into(T& target, const MapReader::Entry& entry, const std::vector<std::string>& keys) {
     if (!entry.value.IsMap() && !entry.value.IsNull()) map_.fail_at(entry, kSectionAllowed);
-    const MapReader sub(map_.file(), entry.value, map_.key_path(entry.key), entry.line, std::move(keys));
+    const MapReader sub(map_.file(), entry.value, map_.key_path(entry.key), entry.line, keys);
     Reader<T> reader(target, sub, located_, contact_);
     declare_params(reader, static_cast<const T*>(nullptr));
   }

@@ -242,8 +242,9 @@ struct ContactSection : core::SfrsccContactParams {
   std::optional<double> paste_yield_stress_Pa;   // τ0
   std::optional<double> plastic_viscosity_Pa_s;  // μ_p
   // The concrete's yield stress and plastic viscosity as a concrete rheometer reads them (not the
-  // paste's): mapped to the element shear laws, the bridge's τ0 and the Coulomb cap through the
-  // calibration table of sim/concrete_rheology_map.h (docs/rheology.md). Both given or neither,
+  // paste's): mapped to the element shear laws, the bridge's τ0, the element-element C_n (in place
+  // of ball_ball.kelvin's) and the Coulomb cap through the calibration table of
+  // sim/concrete_rheology_map.h (docs/rheology.md). Both given or neither,
   // and not with the paste's inputs. Without them the tangential laws are the expert's raw values.
   std::optional<double> concrete_yield_stress_Pa;
   std::optional<double> concrete_plastic_viscosity_Pa_s;

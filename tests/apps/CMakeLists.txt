@@ -104,3 +104,13 @@ sfrscc_add_gtest(feed_test
   SOURCES feed_test.cc
   LIBS sfrscc_cast_lib
   LABELS apps)
+
+# The concrete rheology map end to end: two stated pairs inside the committed table, read back in
+# the table's order by a short run of the map's cell (about half a minute in Release). Labelled
+# slow: the sanitizer suites (-LE slow) leave it out, as its code is rheometer_test's at ten times the cost.
+sfrscc_add_gtest(rheometer_acceptance_test
+  SOURCES rheometer_acceptance_test.cc
+  LIBS sfrscc_cast_lib
+  LABELS apps slow)
+target_compile_definitions(rheometer_acceptance_test PRIVATE
+  SFRSCC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/launch_free_scripts/scenarios")

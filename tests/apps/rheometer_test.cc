@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "analysis/rheology.h"
+#include "core/stable_step.h"
 #include "core/world.h"
 #include "sim/cast.h"
 #include "sim/concrete_rheology_map.h"
@@ -244,23 +245,28 @@ TEST(RheometerProgram, RefusesBadInputAndExistingResultsWritingNothing) {
   std::filesystem::remove(bad);
 }
 
-// A table whose readbacks follow exact planes c = 5 + B, mu_p = 50 + 20 C_s over B 5..25 Pa and
-// C_s 0..1 N s/m, with errors of 1 Pa and 2 Pa s.
-const char* const kPlaneTable =
-    "# test table\n"
+// A table whose readbacks follow exact planes c = 5 + B, mu_p = 10 + 20 C_n over B 5..25 Pa and
+// C_n 2..3 N s/m (C_s 0.5 N s/m shared), with errors of 1 Pa and 2 Pa s.
+const char* const kTableHeader =
     "bond_s_N,c_s_N_s_per_m,c_n_N_s_per_m,bridge_yield_stress_Pa,cohesive_shear_cap,yield_stress_Pa,"
-    "yield_stress_se_Pa,pressure_slope,plastic_viscosity_Pa_s,plastic_viscosity_se_Pa_s\n"
-    "0.002,0.0,5,5,1,10,1,0.4,50,2\n0.002,0.0,5,25,1,30,1,0.4,50,2\n0.002,1.0,5,5,1,10,1,0.4,70,2\n";
+    "yield_stress_se_Pa,pressure_slope,plastic_viscosity_Pa_s,plastic_viscosity_se_Pa_s\n";
+const std::string kPlaneTable = std::string("# test table\n") + kTableHeader +
+                                "0.002,0.5,2,5,1,10,1,0.4,50,2\n0.002,0.5,2,25,1,30,1,0.4,50,2\n0.002,0.5,3,5,1,10,1,0.4,70,2\n";
 
 TEST(ConcreteRheologyMap, InvertsAResolvedTableAndClampsNothing) {
   const ConcreteRheologyMap t = parse_concrete_rheology_map(kPlaneTable, "test.csv");
   ASSERT_TRUE(t.resolved());
   EXPECT_NEAR(t.a0, 5.0, 1e-9);
   EXPECT_NEAR(t.a1, 1.0, 1e-9);
+  EXPECT_NEAR(t.b0, 10.0, 1e-9);
   EXPECT_NEAR(t.b2, 20.0, 1e-9);
   const ConcreteRheologyMap::Parameters q = t.invert(20.0, 60.0);
   EXPECT_NEAR(q.bridge_yield_stress_Pa, 15.0, 1e-9);
-  EXPECT_NEAR(q.c_s_N_s_per_m, 0.5, 1e-12);
+  EXPECT_NEAR(q.c_n_N_s_per_m, 2.5, 1e-12);
+  // A second pair: each control follows its own readback.
+  const ConcreteRheologyMap::Parameters other = t.invert(28.0, 55.0);
+  EXPECT_NEAR(other.bridge_yield_stress_Pa, 23.0, 1e-9);
+  EXPECT_NEAR(other.c_n_N_s_per_m, 2.25, 1e-12);
   auto message = [&](const ConcreteRheologyMap& m, double tau0, double mu) {
     try {
       m.invert(tau0, mu);
@@ -275,24 +281,31 @@ TEST(ConcreteRheologyMap, InvertsAResolvedTableAndClampsNothing) {
       << high;
   const std::string low_mu = message(t, 20.0, 45.0);
   EXPECT_NE(low_mu.find("contact.concrete_plastic_viscosity_Pa_s = 45 Pa s"), std::string::npos) << low_mu;
-  // Inside both ranges but below the plane's C_s = 0 edge: refused with the numbers, not clamped.
+  // Inside both readback ranges but outside the rows' controls: refused with the numbers, neither
+  // clamped to the edge nor extrapolated. mu_p = -10 + 4 B + 20 C_n: at B 25 Pa, 60 Pa s needs C_n
+  // -1.5 N s/m; and (10, 80) needs C_n 3.5 N s/m above the rows' 3.
   const ConcreteRheologyMap tilted = parse_concrete_rheology_map(
-      "bond_s_N,c_s_N_s_per_m,c_n_N_s_per_m,bridge_yield_stress_Pa,cohesive_shear_cap,yield_stress_Pa,"
-      "yield_stress_se_Pa,pressure_slope,plastic_viscosity_Pa_s,plastic_viscosity_se_Pa_s\n"
-      "0.002,0.0,5,5,1,10,1,0.4,50,2\n0.002,0.0,5,25,1,30,1,0.4,90,2\n0.002,1.0,5,5,1,10,1,0.4,70,2\n",
+      std::string(kTableHeader) +
+          "0.002,0.5,2,5,1,10,1,0.4,50,2\n0.002,0.5,2,25,1,30,1,0.4,130,2\n0.002,0.5,3,5,1,10,1,0.4,70,2\n",
       "tilted.csv");
-  const std::string clamp = message(tilted, 30.0, 60.0);  // B 25 Pa gives 90 Pa s already: C_s -1.5
-  EXPECT_NE(clamp.find("c_s_N_s_per_m = -1.5"), std::string::npos) << clamp;
-  // Too few rows, rows on a line, rows that disagree on the shared laws: refused with the line.
-  const std::string two_rows = std::string(kPlaneTable).substr(0, std::string(kPlaneTable).rfind("0.002,1.0"));
+  const std::string clamp = message(tilted, 30.0, 60.0);
+  EXPECT_NE(clamp.find("c_n_N_s_per_m = -1.5 N s/m; the table's rows cover [5, 25] Pa and [2, 3] N s/m"), std::string::npos)
+      << clamp;
+  const std::string beyond = message(tilted, 10.0, 80.0);
+  EXPECT_NE(beyond.find("c_n_N_s_per_m = 3.5"), std::string::npos) << beyond;
+  // Too few rows, rows on a line, rows that disagree on the shared laws, a control at zero:
+  // refused with the line.
+  const std::string two_rows = kPlaneTable.substr(0, kPlaneTable.rfind("0.002,0.5,3"));
+  EXPECT_NO_THROW(parse_concrete_rheology_map(two_rows + "0.002,0.5,3,5,1,10,1,0.4,70,2\n", "t.csv"));
   EXPECT_THROW(parse_concrete_rheology_map(two_rows, "t.csv"), std::invalid_argument);
-  EXPECT_THROW(parse_concrete_rheology_map(two_rows + "0.002,0.0,5,15,1,20,1,0.4,50,2\n", "t.csv"), std::invalid_argument);
-  EXPECT_THROW(parse_concrete_rheology_map(two_rows + "0.003,1.0,5,5,1,10,1,0.4,70,2\n", "t.csv"), std::invalid_argument);
+  EXPECT_THROW(parse_concrete_rheology_map(two_rows + "0.002,0.5,2,15,1,20,1,0.4,50,2\n", "t.csv"), std::invalid_argument);
+  EXPECT_THROW(parse_concrete_rheology_map(two_rows + "0.003,0.5,3,5,1,10,1,0.4,70,2\n", "t.csv"), std::invalid_argument);
+  EXPECT_THROW(parse_concrete_rheology_map(two_rows + "0.002,0.7,3,5,1,10,1,0.4,70,2\n", "t.csv"), std::invalid_argument);
+  EXPECT_THROW(parse_concrete_rheology_map(two_rows + "0.002,0.5,0,5,1,10,1,0.4,70,2\n", "t.csv"), std::invalid_argument);
   // Readbacks that move less than twice their errors over the rows: unresolved, every value refused.
   const ConcreteRheologyMap noisy = parse_concrete_rheology_map(
-      "bond_s_N,c_s_N_s_per_m,c_n_N_s_per_m,bridge_yield_stress_Pa,cohesive_shear_cap,yield_stress_Pa,"
-      "yield_stress_se_Pa,pressure_slope,plastic_viscosity_Pa_s,plastic_viscosity_se_Pa_s\n"
-      "0.002,0.0,5,5,1,40,12,0.3,55,12\n0.002,0.0,5,25,1,44,12,0.3,58,12\n0.002,1.0,5,5,1,38,12,0.3,60,12\n",
+      std::string(kTableHeader) +
+          "0.002,0.5,2,5,1,40,12,0.3,55,12\n0.002,0.5,2,25,1,44,12,0.3,58,12\n0.002,0.5,3,5,1,38,12,0.3,60,12\n",
       "noisy.csv");
   EXPECT_FALSE(noisy.resolved());
   EXPECT_NE(message(noisy, 40.0, 57.0).find("does not resolve"), std::string::npos);
@@ -304,15 +317,15 @@ TEST(ConcreteRheologyMap, CommittedTable) {
   const ConcreteRheologyMap& m = concrete_rheology_map();
   ASSERT_GE(m.rows.size(), 3u);
   for (const auto& r : m.rows) {
-    EXPECT_NEAR(m.yield_stress_Pa(r.bridge_yield_stress_Pa, r.c_s_N_s_per_m), r.yield_stress_Pa, 3 * r.yield_stress_se_Pa);
-    EXPECT_NEAR(m.plastic_viscosity_Pa_s(r.bridge_yield_stress_Pa, r.c_s_N_s_per_m), r.plastic_viscosity_Pa_s,
+    EXPECT_NEAR(m.yield_stress_Pa(r.bridge_yield_stress_Pa, r.c_n_N_s_per_m), r.yield_stress_Pa, 3 * r.yield_stress_se_Pa);
+    EXPECT_NEAR(m.plastic_viscosity_Pa_s(r.bridge_yield_stress_Pa, r.c_n_N_s_per_m), r.plastic_viscosity_Pa_s,
                 3 * r.plastic_viscosity_se_Pa_s);
   }
   const double tau0 = 0.5 * (m.yield_stress_min_Pa + m.yield_stress_max_Pa);
   const double mu = 0.5 * (m.plastic_viscosity_min_Pa_s + m.plastic_viscosity_max_Pa_s);
   if (m.resolved()) {
     const ConcreteRheologyMap::Parameters q = m.invert(tau0, mu);
-    EXPECT_NEAR(m.yield_stress_Pa(q.bridge_yield_stress_Pa, q.c_s_N_s_per_m), tau0, 1e-9 * tau0);
+    EXPECT_NEAR(m.yield_stress_Pa(q.bridge_yield_stress_Pa, q.c_n_N_s_per_m), tau0, 1e-9 * tau0);
   } else {
     try {
       m.invert(tau0, mu);
@@ -341,24 +354,36 @@ TEST(ConcreteRheologyMap, ScenarioKeysAreCheckedAndSetTheLaws) {
   core::SfrsccContactParams p = s.contact;
   apply_concrete_rheology(parse_concrete_rheology_map(kPlaneTable, "test.csv"), 20.0, 60.0, p);
   EXPECT_NEAR(p.ball_ball.bridge_yield_stress_Pa, 15.0, 1e-9);
-  EXPECT_NEAR(p.tangential_ball_ball.c_s_N_s_per_m, 0.5, 1e-12);
-  EXPECT_NEAR(p.tangential_ball_wall.c_s_N_s_per_m, 0.5, 1e-12);
+  EXPECT_NEAR(p.ball_ball.kelvin.c_n_N_s_per_m, 2.5, 1e-12);  // the map's, in place of the scenario's 5
+  EXPECT_EQ(p.ball_wall.c_n_N_s_per_m, s.contact.ball_wall.c_n_N_s_per_m);
+  EXPECT_EQ(p.tangential_ball_ball.c_s_N_s_per_m, 0.5);
+  EXPECT_EQ(p.tangential_ball_wall.c_s_N_s_per_m, 0.5);
   EXPECT_EQ(p.tangential_ball_ball.bond_s_N, 0.002);
   EXPECT_TRUE(p.cohesive_shear_cap);
-  // A scenario whose element C_n is not the table's: refused with both values.
-  core::SfrsccContactParams other = s.contact;
-  other.ball_ball.kelvin.c_n_N_s_per_m = 7.0;
-  try {
-    apply_concrete_rheology(parse_concrete_rheology_map(kPlaneTable, "test.csv"), 20.0, 60.0, other);
-    ADD_FAILURE() << "no refusal";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("contact.ball_ball.kelvin.c_n_N_s_per_m = 7"), std::string::npos) << e.what();
-  }
-  // The engine's configuration goes through the committed map: set, or refused with the key.
+  // The engine's configuration goes through the committed map: set (and the stable time step
+  // follows the map's C_n), or refused with the key.
   core::Rng rng(1);
   const core::ElementSet set = core::generate_elements(element_gradation_from(s), 1e-3, 2.0, rng);
   if (concrete_rheology_map().resolved()) {
-    EXPECT_NO_THROW(world_config_from(s, set, 1e-3));
+    const ConcreteRheologyMap& m = concrete_rheology_map();
+    const double tau0 = 0.5 * (m.yield_stress_min_Pa + m.yield_stress_max_Pa);
+    const double mu = 0.5 * (m.plastic_viscosity_min_Pa_s + m.plastic_viscosity_max_Pa_s);
+    io::Scenario inside = s;
+    inside.contact.concrete_yield_stress_Pa = tau0;
+    inside.contact.concrete_plastic_viscosity_Pa_s = mu;
+    try {
+      const ConcreteRheologyMap::Parameters q = m.invert(tau0, mu);
+      const core::WorldConfig cfg = world_config_from(inside, set, 1e-3);
+      EXPECT_EQ(cfg.sfrscc.ball_ball.kelvin.c_n_N_s_per_m, q.c_n_N_s_per_m);
+      EXPECT_EQ(cfg.sfrscc.ball_ball.bridge_yield_stress_Pa, q.bridge_yield_stress_Pa);
+      core::WorldConfig stiffer = cfg;
+      stiffer.sfrscc.ball_ball.kelvin.c_n_N_s_per_m = 4 * q.c_n_N_s_per_m;
+      const core::BodyMasses bodies = core::body_masses(cfg, set.mass_kg, nullptr);
+      EXPECT_LT(core::stable_time_step_s(stiffer, bodies), core::stable_time_step_s(cfg, bodies));
+    } catch (const std::invalid_argument& e) {
+      // The middle of both ranges may need a control outside the rows: then refused with it.
+      EXPECT_NE(std::string(e.what()).find("the table's rows cover"), std::string::npos) << e.what();
+    }
   } else {
     EXPECT_THROW(world_config_from(s, set, 1e-3), std::invalid_argument);
   }
