@@ -42,7 +42,13 @@ for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); done
 cmake --build "$build" -j"${SFRSCC_JOBS:-2}" --target "${targets[@]}" >&2
 
 # Leaks are checked (at the end of each run); the OpenMP runtime's thread pool is not a leak.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+# A damaged HDF5 file can declare a metadata block of up to 2^64 bytes, which HDF5 mallocs
+# before reading it (H5C_protect): without a sanitizer the malloc fails and the reader refuses
+# the file in one line (tests/fuzz/corpus/cast_file/hdf5_huge_metadata_allocation.h5). So a C
+# malloc over 2 GB returns null here as it does there; a C++ new of that size still stops the
+# run (ASan's operator new reports it), so an allocation of what a damaged header declares in
+# our code remains a finding.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1:max_allocation_size_mb=2048}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$SFRSCC_SRC/tests/fuzz/lsan.supp}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
@@ -54,7 +60,7 @@ for h in "${harnesses[@]}"; do
   cp -n "$SFRSCC_SRC/tests/fuzz/corpus/$h/"* "$corpus/" 2> /dev/null || true
   log="$build/fuzz_$h.log"
   sfrscc_log "fuzz_$h: $seconds s (log $log)"
-  # HDF5 1.10 itself fails on some damaged files (tests/fuzz/hdf5_defects/): the cast-file
+  # HDF5 1.10 itself fails on some damaged files (tests/fuzz/README.md): the cast-file
   # harness runs in fork mode, which records such an input (a timeout or a crash inside HDF5)
   # and goes on; triage what it leaves in crashes/cast_file/.
   mode=()
@@ -62,7 +68,7 @@ for h in "${harnesses[@]}"; do
   touch "$log.start"
   set +e
   [[ -n "${SFRSCC_FUZZ_RUNS:-}" ]] && mode+=(-runs="$SFRSCC_FUZZ_RUNS")
-  "$build/fuzz/fuzz_$h" "${mode[@]}" -max_total_time="$seconds" -print_final_stats=1 -timeout=30 -rss_limit_mb=2048 \
+  "$build/fuzz/fuzz_$h" "${mode[@]}" -max_total_time="$seconds" -print_final_stats=1 -timeout=30 -rss_limit_mb=4096 \
     -max_len=65536 -artifact_prefix="$crashes" "$corpus" > "$log" 2>&1
   rc=$?
   set -e

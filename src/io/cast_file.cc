@@ -14,10 +14,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -237,6 +239,672 @@ uint64_t file_size_bytes(const H5& h5, hid_t object) {
   return size;
 }
 
+// HDF5 1.10 decodes a global heap collection (where variable-length strings live) object by
+// object, trusting each object's size: a size 0 never advances (an endless loop), a size past
+// the collection reads past its buffer and later crashes when the file closes (reproducers:
+// tests/fuzz/corpus/cast_file/hdf5_global_heap_*.h5). So a collection is walked here first,
+// the way HDF5 will walk it (H5HG__cache_heap_deserialize: a 16-byte collection header "GCOL",
+// version 1, 3 reserved bytes, its size; then objects of a 16-byte header - index, reference
+// count, reserved, size - and the size rounded up to 8 bytes; index 0 is the free space, its
+// size the rest of the collection; a later object of the same index replaces an earlier one),
+// and a collection HDF5 would mis-read is refused. The walk gives the size of every object by
+// index.
+constexpr unsigned char kGlobalHeapSignature[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};
+constexpr uint64_t kGlobalHeapMinBytes = 4096;  // H5HG_MINSIZE
+
+uint64_t little_endian(const unsigned char* p, int count) {
+  uint64_t v = 0;
+  for (int i = count - 1; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+
+// The problem of the collection at `at` (`available` bytes of the file from there on), or ""
+// with the sizes of its objects (index > 0) in `objects` when given.
+std::string walk_global_heap(const unsigned char* at, uint64_t available, std::map<uint64_t, uint64_t>* objects) {
+  if (available < 16 || std::memcmp(at, kGlobalHeapSignature, sizeof kGlobalHeapSignature) != 0) {
+    return "no global heap collection there";
+  }
+  const uint64_t size = little_endian(at + 8, 8);
+  if (size < kGlobalHeapMinBytes || size > available) {
+    return "it declares " + std::to_string(size) + " bytes (" + std::to_string(kGlobalHeapMinBytes) +
+           " or more, within the file)";
+  }
+  const unsigned char* end = at + size;
+  for (const unsigned char* p = at + 16; p < end;) {
+    const uint64_t left = static_cast<uint64_t>(end - p);
+    if (left < 16) break;  // the rest is free space
+    const uint64_t index = little_endian(p, 2), object = little_endian(p + 8, 8);
+    if (index > 0 && object > left - 16) {
+      return "object " + std::to_string(index) + " of " + std::to_string(object) + " bytes reaches past the collection";
+    }
+    const uint64_t need = index > 0 ? 16 + (object + 7) / 8 * 8 : object;
+    if (need == 0 || need > left) {
+      return "object " + std::to_string(index) + " declares " + std::to_string(object) + " bytes where " +
+             std::to_string(left) + " remain";
+    }
+    if (objects != nullptr && index > 0) (*objects)[index] = object;
+    p += need;
+  }
+  return "";
+}
+
+// A file's bytes, mapped read-only for the checks made before HDF5 opens it; none (data()
+// null) when it cannot be opened or mapped or is shorter than min_bytes: H5Fopen reports it.
+class MappedFile {
+ public:
+  MappedFile(const std::string& path, std::size_t min_bytes) {
+    const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat info {};
+    if (fstat(fd, &info) == 0 && info.st_size >= 0 && static_cast<std::size_t>(info.st_size) >= min_bytes) {
+      const std::size_t n = static_cast<std::size_t>(info.st_size);
+      void* map = mmap(nullptr, n, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (map != MAP_FAILED) {
+        data_ = static_cast<const unsigned char*>(map);
+        size_ = n;
+      }
+    }
+    ::close(fd);
+  }
+  ~MappedFile() {
+    if (data_ != nullptr) munmap(const_cast<unsigned char*>(data_), size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  const unsigned char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  const unsigned char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// Every collection of the file, found by its full 8-byte signature (a chance match in float
+// data is about one in 2^64 per byte), walked before HDF5 opens the file.
+void check_global_heaps(const H5& h5) {
+  const MappedFile file(h5.path(), 16);
+  if (file.data() == nullptr) return;  // H5Fopen reports it
+  const std::size_t n = file.size();
+  const unsigned char* bytes = file.data();
+  std::string problem;
+  for (const void* found = memmem(bytes, n, kGlobalHeapSignature, sizeof kGlobalHeapSignature); found != nullptr;) {
+    const auto* at = static_cast<const unsigned char*>(found);
+    const std::size_t offset = static_cast<std::size_t>(at - bytes);
+    const std::string walked = walk_global_heap(at, n - offset, nullptr);
+    if (!walked.empty()) {
+      problem = "global heap collection at byte " + std::to_string(offset) + ": " + walked;
+      break;
+    }
+    const std::size_t next = offset + 1;
+    found = next < n ? memmem(bytes + next, n - next, kGlobalHeapSignature, sizeof kGlobalHeapSignature) : nullptr;
+  }
+  if (!problem.empty()) h5.fail("damaged file: " + problem);
+}
+
+// HDF5's earliest group format (superblock versions 0 and 1, which h5py and HDF5's own defaults
+// write; the writer's files use the 1.8 format, whose groups keep their links in their object
+// headers) keeps a group's links in a version-1 B-tree whose leaves are symbol-table nodes, with
+// the link names in a local heap. None of these carries a checksum, and HDF5 1.10 trusts what
+// they declare: a symbol-table node's count of entries is not checked against the node's size
+// (H5G__cache_node_deserialize decodes that many into an array of 2 * leaf K), keys and names are
+// heap offsets taken as they come, child addresses as they come (a SEGV under H5G__node_sumup:
+// tests/fuzz/corpus/cast_file/hdf5_symbol_table_node_read_segv.h5). So before HDF5 opens the
+// file, every group reachable from the root group is walked here the way HDF5 will read it
+// (format specification III.A.1 B-tree nodes, III.B symbol-table nodes, III.C symbol-table
+// entries, III.D local heaps; the object headers of IV.A, versions 1 and 2, for the groups'
+// symbol-table messages and the hard links of link messages), and a group HDF5 would mis-read
+// is refused. A node of the wrong signature or version HDF5 refuses itself when it reads it
+// (with one error of its own), so the walk does not go past it either. Links in dense storage
+// (a fractal heap indexed by a version-2 B-tree, in groups of the 1.8 format with many links)
+// are not followed.
+class GroupWalk {
+ public:
+  GroupWalk(const unsigned char* file, uint64_t file_bytes, bool writable)
+      : file_(file), file_bytes_(file_bytes), writable_(writable) {}
+
+  // "" when every group reachable from the root holds what it declares, else the problem.
+  std::string run() {
+    if (!find_superblock()) return "";  // H5Fopen reports it
+    const unsigned char* s = file_ + base_;
+    const unsigned version = s[8];
+    uint64_t root = kUndefined;
+    if (version > 3) return "";  // H5Fopen reports it
+    if (version <= 1) {
+      address_bytes_ = s[13];
+      length_bytes_ = s[14];
+      if (!supported_sizes()) return sizes_problem();
+      leaf_k_ = static_cast<unsigned>(little_endian(s + 16, 2));
+      internal_k_ = static_cast<unsigned>(little_endian(s + 18, 2));
+      if (leaf_k_ == 0 || internal_k_ == 0) return "the superblock declares a B-tree rank of 0";
+      // Base address, free-space address, end of file, driver block, then the root group's
+      // symbol-table entry.
+      const uint64_t entry_at = (version == 0 ? 24 : 28) + 4 * uint64_t(address_bytes_);
+      if (file_bytes_ - base_ < entry_at + entry_bytes()) return "the superblock is cut short";
+      const unsigned char* entry = s + entry_at;
+      root = address(entry + length_bytes_);
+      root_cache_type_ = static_cast<unsigned>(little_endian(entry + length_bytes_ + address_bytes_, 4));
+      if (root_cache_type_ == 1) {
+        const unsigned char* scratch = entry + length_bytes_ + address_bytes_ + 8;
+        root_cached_ = {address(scratch), address(scratch + address_bytes_)};
+      }
+    } else {
+      // Versions 2 and 3 carry a checksum, which HDF5 verifies: sizes, extension, root.
+      address_bytes_ = s[9];
+      length_bytes_ = s[10];
+      if (!supported_sizes()) return sizes_problem();
+      if (file_bytes_ - base_ < 12 + 4 * uint64_t(address_bytes_)) return "";
+      const uint64_t extension = address(s + 12 + address_bytes_);
+      root = address(s + 12 + 3 * uint64_t(address_bytes_));
+      // The ranks, when not HDF5's defaults, are a message (type 0x13) of the extension.
+      if (extension != kUndefined) {
+        for_each_message(extension, [&](unsigned type, const unsigned char* m, uint64_t size) {
+          if (type == 0x13 && size >= 7) {
+            internal_k_ = static_cast<unsigned>(little_endian(m + 3, 2));
+            leaf_k_ = static_cast<unsigned>(little_endian(m + 5, 2));
+          }
+          return std::string();
+        });
+        if (leaf_k_ == 0 || internal_k_ == 0) return "the superblock extension declares a B-tree rank of 0";
+      }
+    }
+    if (root == kUndefined || !inside(root, 1)) return "";  // H5Fopen reports it
+    pending_.push_back(root);
+    bool root_group = true;
+    while (!pending_.empty()) {
+      const uint64_t header = pending_.back();
+      pending_.pop_back();
+      if (!headers_seen_.insert(header).second) continue;
+      std::vector<std::pair<uint64_t, uint64_t>> tables;  // B-tree, local heap
+      const std::string problem = for_each_message(header, [&](unsigned type, const unsigned char* m, uint64_t size) {
+        if (type == 0x11) {  // symbol table: B-tree address, local heap address
+          if (size < 2 * uint64_t(address_bytes_)) return std::string("a symbol-table message cut short");
+          tables.emplace_back(address(m), address(m + address_bytes_));
+        } else if (type == 0x06) {
+          const uint64_t target = hard_link_target(m, size);
+          if (target != kUndefined && inside(target, 1)) pending_.push_back(target);
+        }
+        return std::string();
+      });
+      if (!problem.empty()) return "object header at " + std::to_string(header) + ": " + problem;
+      // A file opened for writing HDF5 checks against the symbol table the superblock caches
+      // for the root group (H5G_mkroot), and takes that one instead should the root's own not
+      // be valid (then unwalked): the two must agree.
+      if (root_group && writable_ && root_cache_type_ == 1 && (tables.empty() || tables.front() != root_cached_))
+        return "the root group's symbol table differs from the one the superblock caches";
+      root_group = false;
+      for (const auto& [btree, heap] : tables) {
+        const std::string walked = walk_group(btree, heap);
+        if (!walked.empty()) return "the group of object header " + std::to_string(header) + ": " + walked;
+      }
+    }
+    return "";
+  }
+
+ private:
+  static constexpr uint64_t kUndefined = ~uint64_t{0};
+  // Levels of a B-tree: each level multiplies the links by at least 2 * internal K (>= 2), so a
+  // group of 2^32 links is at most 32 levels deep; HDF5 itself follows any level declared.
+  static constexpr unsigned kMaxBTreeLevel = 32;
+  static constexpr uint64_t kMaxHeaderChunks = 4096;
+
+  struct Heap {
+    bool valid = false;
+    uint64_t data = 0, size = 0;
+  };
+  // The nodes of one group's B-tree: level and siblings (left, right) by address.
+  struct TreeNode {
+    unsigned level = 0;
+    uint64_t left = kUndefined, right = kUndefined;
+  };
+  struct Tree {
+    std::map<uint64_t, TreeNode> nodes;
+    uint64_t first_leaf = kUndefined;  // the first of level 0 walked: down the first children
+  };
+
+  bool find_superblock() {
+    static const unsigned char signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    // At 0, 512, 1024, 2048, ... (H5FD_locate_signature); addresses count from there.
+    for (uint64_t at = 0; at + 48 <= file_bytes_; at = at == 0 ? 512 : 2 * at) {
+      if (std::memcmp(file_ + at, signature, 8) == 0) {
+        base_ = at;
+        return true;
+      }
+    }
+    return false;
+  }
+  bool supported_sizes() const {
+    return (address_bytes_ == 4 || address_bytes_ == 8) && (length_bytes_ == 4 || length_bytes_ == 8);
+  }
+  std::string sizes_problem() const {
+    return "the superblock declares addresses of " + std::to_string(address_bytes_) + " and lengths of " +
+           std::to_string(length_bytes_) + " bytes (4 or 8 each)";
+  }
+  uint64_t entry_bytes() const { return length_bytes_ + address_bytes_ + 4 + 4 + 16; }
+  // An address of the file's form, kUndefined for HDF5's undefined one (all bits set).
+  uint64_t address(const unsigned char* p) const {
+    const uint64_t v = little_endian(p, static_cast<int>(address_bytes_));
+    return address_bytes_ == 4 && v == 0xFFFFFFFFu ? kUndefined : v;
+  }
+  uint64_t length(const unsigned char* p) const { return little_endian(p, static_cast<int>(length_bytes_)); }
+  bool inside(uint64_t at, uint64_t n) const {
+    const uint64_t room = file_bytes_ - base_;
+    return at != kUndefined && at <= room && n <= room - at;
+  }
+  const unsigned char* bytes(uint64_t at) const { return file_ + base_ + at; }
+
+  // The target of a link message (version 1: flags, link type if flagged, creation order if
+  // flagged, character set if flagged, the name's length in 1 to 8 bytes, the name, then a hard
+  // link's object address), kUndefined for any other link or a message HDF5 will refuse.
+  uint64_t hard_link_target(const unsigned char* m, uint64_t size) const {
+    if (size < 2 || m[0] != 1) return kUndefined;
+    const unsigned flags = m[1];
+    uint64_t p = 2;
+    unsigned link_type = 0;
+    if ((flags & 0x08) != 0) link_type = p < size ? m[p++] : 0xFF;
+    if ((flags & 0x04) != 0) p += 8;
+    if ((flags & 0x10) != 0) p += 1;
+    const uint64_t name_size_bytes = uint64_t{1} << (flags & 0x03);
+    if (link_type != 0 || p + name_size_bytes > size) return kUndefined;
+    const uint64_t name = little_endian(m + p, static_cast<int>(name_size_bytes));
+    p += name_size_bytes;
+    if (name > size - p || size - p - name < address_bytes_) return kUndefined;
+    return address(m + p + name);
+  }
+
+  // Calls visit(type, data, size) for every message of the object header at `at` (version 1:
+  // a 16-byte prefix, messages of an 8-byte header aligned to 8 bytes; version 2: "OHDR", its
+  // prefix, messages of a 4- or 6-byte header, a checksum; continuation chunks of either).
+  // Returns visit's first problem. A header HDF5 will refuse itself is walked only as far as it
+  // reads as a header: HDF5 does not get past it.
+  template <class Visit>
+  std::string for_each_message(uint64_t at, Visit&& visit) {
+    if (!inside(at, 16)) return "";
+    const unsigned char* h = bytes(at);
+    const bool v2 = std::memcmp(h, "OHDR", 4) == 0;
+    std::vector<std::pair<uint64_t, uint64_t>> chunks;  // data of each chunk: address, bytes
+    unsigned creation_order = 0;
+    if (!v2) {
+      if (h[0] != 1) return "";
+      chunks.emplace_back(at + 16, little_endian(h + 8, 4));
+    } else {
+      if (h[4] != 2) return "";
+      const unsigned flags = h[5];
+      uint64_t p = 6 + ((flags & 0x20) != 0 ? 16 : 0) + ((flags & 0x10) != 0 ? 4 : 0);
+      const int size_bytes = 1 << (flags & 0x03);
+      if (!inside(at, p + size_bytes)) return "";
+      const uint64_t chunk0 = little_endian(h + p, size_bytes);
+      p += size_bytes;
+      if (chunk0 < 4) return "";
+      chunks.emplace_back(at + p, chunk0 - 4);  // the checksum after the messages
+      creation_order = (flags & 0x04) != 0 ? 2 : 0;
+    }
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      if (c >= kMaxHeaderChunks) return "more than " + std::to_string(kMaxHeaderChunks) + " header chunks";
+      const auto [chunk_at, chunk_bytes] = chunks[c];
+      if (!inside(chunk_at, chunk_bytes)) return "";  // HDF5 reports it when it reads it
+      const unsigned char* chunk = bytes(chunk_at);
+      const uint64_t message_header = v2 ? 4 + creation_order : 8;
+      for (uint64_t p = 0; p + message_header <= chunk_bytes;) {
+        const unsigned type = v2 ? chunk[p] : static_cast<unsigned>(little_endian(chunk + p, 2));
+        const uint64_t size = little_endian(chunk + p + (v2 ? 1 : 2), 2);
+        const unsigned message_flags = chunk[p + (v2 ? 3 : 4)];
+        const uint64_t data = p + message_header;
+        if (size > chunk_bytes - data) return "";  // HDF5 refuses the chunk itself
+        const unsigned char* m = chunk + data;
+        if (type == 0x10 && size >= uint64_t(address_bytes_) + length_bytes_) {  // continuation
+          const uint64_t next = address(m), next_bytes = length(m + address_bytes_);
+          if (v2) {
+            // "OCHK", the messages, a checksum.
+            if (next_bytes >= 8 && inside(next, 4) && std::memcmp(bytes(next), "OCHK", 4) == 0)
+              chunks.emplace_back(next + 4, next_bytes - 8);
+          } else {
+            chunks.emplace_back(next, next_bytes);
+          }
+        } else if ((message_flags & 0x02) == 0) {  // not a shared message (held elsewhere)
+          const std::string problem = visit(type, m, size);
+          if (!problem.empty()) return problem;
+        }
+        p = data + size;
+      }
+    }
+    return "";
+  }
+
+  // A group's local heap ("HEAP", version 0, 3 reserved bytes, the data segment's size, the
+  // free list's offset, the data segment's address) and its B-tree.
+  std::string walk_group(uint64_t btree, uint64_t heap_at) {
+    const uint64_t prefix = 8 + 2 * uint64_t(length_bytes_) + address_bytes_;
+    if (!inside(heap_at, prefix)) return "its local heap at " + std::to_string(heap_at) + " reaches past the end of the file";
+    // A heap of the wrong signature or version HDF5 refuses before it reads a name from it, but
+    // counting a group's links (H5G__stab_count) reads the nodes without the heap: they are
+    // walked all the same, their names unchecked.
+    Heap heap;
+    heap.valid = std::memcmp(bytes(heap_at), "HEAP", 4) == 0 && bytes(heap_at)[4] == 0;
+    heap.size = length(bytes(heap_at) + 8);
+    heap.data = address(bytes(heap_at) + 8 + 2 * length_bytes_);
+    if (heap.valid && (heap.size == 0 || !inside(heap.data, heap.size)))
+      return "its local heap at " + std::to_string(heap_at) + " declares " + std::to_string(heap.size) +
+             " bytes of names outside the file";
+    Tree tree;
+    const std::string walked = walk_btree_node(btree, -1, heap, tree);
+    if (!walked.empty()) return walked;
+    // HDF5 iterates over a group's links (H5B_iterate) down the first child to level 0 and
+    // then along the right siblings, and inserts through the siblings of every level: each
+    // must be a node of the same level of this tree, and the siblings of level 0 a chain from
+    // the first leaf that ends.
+    for (const auto& [at, node] : tree.nodes) {
+      for (const uint64_t sibling : {node.left, node.right}) {
+        if (sibling == kUndefined) continue;
+        const auto found = tree.nodes.find(sibling);
+        if (found == tree.nodes.end() || found->second.level != node.level)
+          return "B-tree node at " + std::to_string(at) + " has a sibling at " + std::to_string(sibling) +
+                 " that is no node of its level";
+      }
+    }
+    std::size_t steps = 0;
+    for (uint64_t at = tree.first_leaf; at != kUndefined; at = tree.nodes.at(at).right)
+      if (++steps > tree.nodes.size()) return "the B-tree at " + std::to_string(btree) + " has siblings in a circle";
+    return "";
+  }
+
+  // A name of the heap: an offset into its data with a terminating NUL before the data's end.
+  bool name_in_heap(uint64_t offset, const Heap& heap) const {
+    if (!heap.valid) return true;
+    return offset < heap.size && std::memchr(bytes(heap.data) + offset, 0, heap.size - offset) != nullptr;
+  }
+
+  // A group B-tree node ("TREE", node type 0, level, entries used, left and right siblings,
+  // then keys and children alternating, key first and last: keys are heap offsets of names,
+  // children are nodes one level down, symbol-table nodes at level 0). HDF5 reads the node's
+  // full size, 2 * internal K children and one key more, whatever it uses.
+  std::string walk_btree_node(uint64_t at, int level, const Heap& heap, Tree& tree) {
+    const uint64_t two_k = 2 * uint64_t(internal_k_);
+    const uint64_t node_bytes = 8 + 2 * uint64_t(address_bytes_) + two_k * address_bytes_ + (two_k + 1) * length_bytes_;
+    const std::string where = "B-tree node at " + std::to_string(at);
+    if (!inside(at, node_bytes)) return where + " reaches past the end of the file";
+    const unsigned char* n = bytes(at);
+    if (std::memcmp(n, "TREE", 4) != 0 || n[4] != 0) return "";  // HDF5 refuses it itself
+    if (level < 0 ? n[5] > kMaxBTreeLevel : n[5] != level)
+      return where + " is of level " + std::to_string(n[5]) + (level < 0 ? "" : " where " + std::to_string(level) + " is due");
+    level = n[5];
+    const uint64_t entries = little_endian(n + 6, 2);
+    if (entries > two_k)
+      return where + " declares " + std::to_string(entries) + " entries (at most " + std::to_string(two_k) + ")";
+    if (!nodes_seen_.insert(at).second) return where + " is reached twice";
+    tree.nodes[at] = TreeNode{static_cast<unsigned>(level), address(n + 8), address(n + 8 + address_bytes_)};
+    if (level == 0 && tree.first_leaf == kUndefined) tree.first_leaf = at;
+    const unsigned char* p = n + 8 + 2 * address_bytes_;
+    for (uint64_t e = 0; e <= entries; ++e) {
+      if (!name_in_heap(length(p), heap)) return where + ": key " + std::to_string(e) + " is no name of the group's heap";
+      p += length_bytes_;
+      if (e == entries) break;
+      const uint64_t child = address(p);
+      p += address_bytes_;
+      if (child == kUndefined) return where + ": child " + std::to_string(e) + " has no address";
+      const std::string walked = level > 0 ? walk_btree_node(child, level - 1, heap, tree) : walk_symbol_node(child, heap);
+      if (!walked.empty()) return walked;
+    }
+    return "";
+  }
+
+  // A symbol-table node ("SNOD", version 1, reserved, the count of entries, then room for
+  // 2 * leaf K entries: the name's heap offset, the object header's address, the cache type,
+  // 4 reserved bytes, 16 of scratch).
+  std::string walk_symbol_node(uint64_t at, const Heap& heap) {
+    const uint64_t most = 2 * uint64_t(leaf_k_);
+    const uint64_t node_bytes = 8 + most * entry_bytes();
+    const std::string where = "symbol-table node at " + std::to_string(at);
+    if (!inside(at, node_bytes)) return where + " reaches past the end of the file";
+    const unsigned char* n = bytes(at);
+    if (std::memcmp(n, "SNOD", 4) != 0 || n[4] != 1) return "";  // HDF5 refuses it itself
+    if (!nodes_seen_.insert(at).second) return where + " is reached twice";
+    const uint64_t count = little_endian(n + 6, 2);
+    if (count > most) return where + " declares " + std::to_string(count) + " entries (at most " + std::to_string(most) + ")";
+    for (uint64_t e = 0; e < count; ++e) {
+      const unsigned char* entry = n + 8 + e * entry_bytes();
+      const std::string what = where + ": entry " + std::to_string(e);
+      if (!name_in_heap(length(entry), heap)) return what + " names no name of the group's heap";
+      const uint64_t header = address(entry + length_bytes_);
+      if (!inside(header, 16)) return what + " points outside the file";
+      if (little_endian(entry + length_bytes_ + address_bytes_, 4) > 2) return what + " of an unknown cache type";
+      pending_.push_back(header);
+    }
+    return "";
+  }
+
+  const unsigned char* file_;
+  uint64_t file_bytes_;
+  bool writable_;
+  uint64_t base_ = 0;
+  unsigned address_bytes_ = 8, length_bytes_ = 8;
+  unsigned leaf_k_ = 4, internal_k_ = 16;  // HDF5's defaults (H5F_SYM_LEAF_K, H5B_SNODE_K)
+  unsigned root_cache_type_ = 0;
+  std::pair<uint64_t, uint64_t> root_cached_{kUndefined, kUndefined};
+  std::vector<uint64_t> pending_;  // object headers to walk
+  std::set<uint64_t> headers_seen_, nodes_seen_;
+};
+
+// Every group reachable from the root (GroupWalk), before HDF5 opens the file.
+void check_groups(const H5& h5, bool writable) {
+  const MappedFile file(h5.path(), 48);
+  if (file.data() == nullptr) return;  // H5Fopen reports it
+  const std::string problem = GroupWalk(file.data(), file.size(), writable).run();
+  if (!problem.empty()) h5.fail("damaged file: " + problem);
+}
+
+// A variable-length string as the file holds it (H5T__vlen_disk_read): its length in bytes,
+// then the global heap id of its bytes, the collection's address and the object's index.
+// HDF5 follows that id without checking it: an index the collection does not hold reads
+// pointers past HDF5's table of objects (a SEGV in H5HG_read: tests/fuzz/corpus/cast_file/
+// hdf5_global_heap_read_segv.h5), an object longer than the length overflows the buffer HDF5
+// allocated for it. So the reader takes the id first, in the file's own form, through a
+// conversion of its own (the variable-length string to an opaque type of the same size, tagged
+// kRawVlenTag, which only copies), and checks it against the collection read from the file
+// before HDF5 reads the string.
+constexpr const char* kRawVlenTag = "sfrscc_dem variable-length string in file form";
+
+herr_t keep_file_form(hid_t source, hid_t destination, H5T_cdata_t* cdata, size_t, size_t, size_t, void*, void*,
+                      hid_t) {
+  if (cdata->command != H5T_CONV_INIT) return 0;  // same size, converted in place: nothing to move
+  cdata->need_bkg = H5T_BKG_NO;
+  char* tag = H5Tget_tag(destination);
+  const bool ours = tag != nullptr && std::strcmp(tag, kRawVlenTag) == 0;
+  H5free_memory(tag);
+  return ours && H5Tis_variable_str(source) > 0 && H5Tget_size(source) == H5Tget_size(destination) ? 0 : -1;
+}
+
+// The opaque type of the file form of one variable-length string: 4 + size of an address + 4
+// bytes (addresses of 8 bytes, as ours, or 4).
+Handle file_form_type(const H5& h5, std::size_t bytes) {
+  static const bool registered = [&] {
+    const Handle source = string_type(h5);
+    const Handle destination = h5.own(H5Tcreate(H5T_OPAQUE, 16), H5Tclose, "cannot create an opaque type");
+    h5.check(H5Tset_tag(destination.get(), kRawVlenTag), "cannot create an opaque type");
+    h5.check(H5Tregister(H5T_PERS_SOFT, "sfrscc_keep_file_form", source.get(), destination.get(), keep_file_form),
+             "cannot register the reading of string references");
+    return true;
+  }();
+  (void)registered;
+  Handle type = h5.own(H5Tcreate(H5T_OPAQUE, bytes), H5Tclose, "cannot create an opaque type");
+  h5.check(H5Tset_tag(type.get(), kRawVlenTag), "cannot create an opaque type");
+  return type;
+}
+
+// Checks the heap id of the scalar variable-length string `object` (an attribute or a dataset)
+// before HDF5 follows it: the collection it names is a sound one of the file and holds an
+// object of that index and exactly the string's length.
+void check_string_reference(const H5& h5, hid_t object, bool is_attribute, const std::string& what) {
+  const hsize_t stored = is_attribute ? H5Aget_storage_size(object) : H5Dget_storage_size(object);
+  if (stored == 0) return;  // nothing written: HDF5 gives the fill value (no heap id to follow)
+  if (stored != 12 && stored != 16) h5.fail(what + " holds " + std::to_string(stored) + " bytes, not one string");
+  const Handle type = file_form_type(h5, stored);
+  unsigned char form[16] = {};
+  const herr_t status = is_attribute ? H5Aread(object, type.get(), form)
+                                     : H5Dread(object, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, form);
+  h5.check(status, "cannot read " + what);
+  const int address_bytes = static_cast<int>(stored) - 8;
+  const uint64_t length = little_endian(form, 4), address = little_endian(form + 4, address_bytes),
+                 index = little_endian(form + 4 + address_bytes, 4);
+  if (address == 0) return;  // the null string: HDF5 reads no heap
+  const std::string where = what + ": its bytes (heap collection at " + std::to_string(address) + ", object " +
+                            std::to_string(index) + ") ";
+  // Addresses count from the base address, the end of the user block.
+  hsize_t base = 0;
+  {
+    const Handle file = h5.own(H5Iget_file_id(object), H5Fclose, "cannot read " + what);
+    const Handle create = h5.own(H5Fget_create_plist(file.get()), H5Pclose, "cannot read " + what);
+    h5.check(H5Pget_userblock(create.get(), &base), "cannot read " + what);
+  }
+  const int fd = open(h5.path().c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) h5.fail("cannot read " + what + " (" + std::strerror(errno) + ")");
+  struct stat info {};
+  std::string problem;
+  std::vector<unsigned char> collection(16);
+  const uint64_t file_bytes = fstat(fd, &info) == 0 ? static_cast<uint64_t>(info.st_size) : 0;
+  if (address > file_bytes || base > file_bytes - address || file_bytes - address - base < 16) {
+    problem = "lie past the end of the file";
+  } else {
+    const uint64_t offset = base + address, available = file_bytes - offset;
+    uint64_t size = 0;
+    if (pread(fd, collection.data(), 16, static_cast<off_t>(offset)) == 16) size = little_endian(collection.data() + 8, 8);
+    if (size >= 16 && size <= available) {
+      collection.resize(size);
+      if (pread(fd, collection.data(), size, static_cast<off_t>(offset)) != static_cast<ssize_t>(size)) {
+        collection.resize(16);
+      }
+    }
+    std::map<uint64_t, uint64_t> objects;
+    const std::string walked = walk_global_heap(collection.data(), std::min<uint64_t>(collection.size(), available), &objects);
+    const auto found = objects.find(index);
+    if (!walked.empty()) {
+      problem = "are in a damaged collection: " + walked;
+    } else if (found == objects.end()) {
+      problem = "are not in the collection (no such object)";
+    } else if (found->second != length) {
+      problem = "are " + std::to_string(found->second) + " bytes for a string of " + std::to_string(length);
+    }
+  }
+  ::close(fd);
+  if (!problem.empty()) h5.fail("damaged file: " + where + problem);
+}
+
+// HDF5 1.10 decodes an attribute message (H5O_attr_decode) trusting the sizes it declares:
+// its name, datatype and dataspace, and its data (element size x elements) are copied out of
+// the object header without a check against the message, so a damaged message reads past
+// HDF5's buffer (a heap overflow or a SEGV in H5O__msg_iterate_real under H5Aexists, found by
+// fuzz_cast_file). A version-2 object header ("OHDR") carries checksums, which HDF5 verifies
+// before it decodes anything; a version-1 header (the format's groups with a symbol table)
+// carries none. So before the attributes of an object with a version-1 header are looked at,
+// its header is walked here (chunk 0 after the 16-byte prefix, then every continuation chunk;
+// messages of an 8-byte header - type, size, flags, 3 reserved - and their data) and every
+// attribute message must hold what it declares. Only in a file opened read-only: a writer's
+// file holds what HDF5 has not flushed yet (and a new one is not at its path until published),
+// so its bytes on disk are not what HDF5 reads.
+void check_attribute_messages(const H5& h5, hid_t object, const std::string& what) {
+  {
+    const Handle file = h5.own(H5Iget_file_id(object), H5Fclose, "cannot read " + what);
+    unsigned intent = 0;
+    h5.check(H5Fget_intent(file.get(), &intent), "cannot read " + what);
+    if ((intent & H5F_ACC_RDWR) != 0) return;
+  }
+  H5O_info_t info{};
+  h5.check(H5Oget_info2(object, &info, H5O_INFO_BASIC), "cannot read " + what);
+  hsize_t base = 0;
+  size_t address_bytes = 8, length_bytes = 8;
+  {
+    const Handle file = h5.own(H5Iget_file_id(object), H5Fclose, "cannot read " + what);
+    const Handle create = h5.own(H5Fget_create_plist(file.get()), H5Pclose, "cannot read " + what);
+    h5.check(H5Pget_userblock(create.get(), &base), "cannot read " + what);
+    h5.check(H5Pget_sizes(create.get(), &address_bytes, &length_bytes), "cannot read " + what);
+  }
+  if ((address_bytes != 4 && address_bytes != 8) || (length_bytes != 4 && length_bytes != 8)) return;
+  const int fd = open(h5.path().c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) h5.fail("cannot read " + what + " (" + std::strerror(errno) + ")");
+  struct stat file_info {};
+  const uint64_t file_bytes = fstat(fd, &file_info) == 0 ? static_cast<uint64_t>(file_info.st_size) : 0;
+  // Bytes [offset, offset + n) of the file, addresses counted from the base address.
+  auto bytes_at = [&](uint64_t address, uint64_t n, std::vector<unsigned char>& out) {
+    if (address > file_bytes || base > file_bytes - address || n > file_bytes - address - base) return false;
+    out.resize(n);
+    return n == 0 || pread(fd, out.data(), n, static_cast<off_t>(base + address)) == static_cast<ssize_t>(n);
+  };
+  std::string problem;
+  std::vector<unsigned char> prefix;
+  if (info.addr != HADDR_UNDEF && bytes_at(info.addr, 16, prefix) && prefix[0] == 1) {
+    std::vector<std::pair<uint64_t, uint64_t>> chunks{{info.addr + 16, little_endian(prefix.data() + 8, 4)}};
+    std::vector<unsigned char> chunk;
+    for (std::size_t c = 0; c < chunks.size() && problem.empty(); ++c) {
+      if (chunks.size() > 4096) {
+        problem = "more than 4096 header chunks";
+        break;
+      }
+      if (!bytes_at(chunks[c].first, chunks[c].second, chunk)) break;  // HDF5 reports it when it reads it
+      for (std::size_t p = 0; p + 8 <= chunk.size() && problem.empty();) {
+        const uint64_t type = little_endian(&chunk[p], 2), size = little_endian(&chunk[p + 2], 2);
+        const std::size_t data = p + 8;
+        if (size > chunk.size() - data) break;  // HDF5 refuses the chunk itself
+        const unsigned char* m = chunk.data() + data;
+        if (type == 0x10 && size >= address_bytes + length_bytes) {  // continuation: address, length
+          chunks.emplace_back(little_endian(m, static_cast<int>(address_bytes)),
+                              little_endian(m + address_bytes, static_cast<int>(length_bytes)));
+        } else if (type == 0x0C) {  // attribute
+          const std::string where = "an attribute message of " + what + " (object header at " +
+                                    std::to_string(info.addr) + ") ";
+          const unsigned version = size >= 1 ? m[0] : 0;
+          const uint64_t fixed = version == 3 ? 9 : 8;
+          if (size < fixed || version < 1 || version > 3) {
+            problem = where + "is not one of versions 1 to 3";
+            break;
+          }
+          if (version >= 2 && (m[1] & 0x03) != 0) {
+            problem = where + "has a shared datatype or dataspace (a cast file has none)";
+            break;
+          }
+          auto padded = [&](uint64_t n) { return version == 1 ? (n + 7) / 8 * 8 : n; };
+          const uint64_t name = little_endian(m + 2, 2), type_bytes = little_endian(m + 4, 2),
+                         space_bytes = little_endian(m + 6, 2);
+          const uint64_t at_type = fixed + padded(name), at_space = at_type + padded(type_bytes),
+                         at_data = at_space + padded(space_bytes);
+          if (name == 0 || at_data > size || m[fixed + name - 1] != 0 || type_bytes < 8 || space_bytes < 4) {
+            problem = where + "declares a name, datatype or dataspace past its " + std::to_string(size) + " bytes";
+            break;
+          }
+          // Element size: the datatype's, or a variable-length value's file form.
+          const unsigned type_class = m[at_type] & 0x0F;
+          const uint64_t element = type_class == 9 ? 4 + address_bytes + 4 : little_endian(m + at_type + 4, 4);
+          // Elements: the product of the dimensions (version 1: 8 bytes of header, then the
+          // dimensions; version 2: 4, and a null dataspace has none).
+          const unsigned space_version = m[at_space], rank = m[at_space + 1];
+          const uint64_t dims_at = at_space + (space_version == 1 ? 8 : 4);
+          if ((space_version != 1 && space_version != 2) || rank > 32 || dims_at + rank * length_bytes > at_space + space_bytes) {
+            problem = where + "has a damaged dataspace";
+            break;
+          }
+          uint64_t elements = space_version == 2 && m[at_space + 3] == 2 ? 0 : 1;
+          for (unsigned d = 0; d < rank && elements > 0; ++d) {
+            const uint64_t extent = little_endian(m + dims_at + d * length_bytes, static_cast<int>(length_bytes));
+            elements = extent == 0 || elements <= (uint64_t{1} << 62) / extent ? elements * extent : (uint64_t{1} << 62);
+          }
+          if (element > 0 && elements > (size - at_data) / element) {
+            problem = where + "declares " + std::to_string(elements) + " values of " + std::to_string(element) +
+                      " bytes in " + std::to_string(size - at_data);
+            break;
+          }
+        }
+        p = data + size;
+      }
+    }
+  }
+  ::close(fd);
+  if (!problem.empty()) h5.fail("damaged file: " + problem);
+}
+
+// H5Aexists once the object's attribute messages are checked.
+bool attribute_exists(const H5& h5, hid_t object, const std::string& name, const std::string& owner) {
+  check_attribute_messages(h5, object, owner);
+  return H5Aexists(object, name.c_str()) > 0;
+}
+
 // One string from a scalar attribute or dataset, variable-length (ours) or fixed-length (as
 // other tools may write them).
 std::string read_string(const H5& h5, hid_t object, bool is_attribute, const std::string& what) {
@@ -253,6 +921,7 @@ std::string read_string(const H5& h5, hid_t object, bool is_attribute, const std
     h5.check(status, "cannot read " + what);
   };
   if (H5Tis_variable_str(type.get()) > 0) {
+    check_string_reference(h5, object, is_attribute, what);
     const Handle memory_type = string_type(h5, H5Tget_cset(type.get()));
     char* text = nullptr;
     read(memory_type.get(), &text);
@@ -268,7 +937,7 @@ std::string read_string(const H5& h5, hid_t object, bool is_attribute, const std
 }
 
 Handle open_attribute(const H5& h5, hid_t object, const std::string& name, const std::string& owner) {
-  if (H5Aexists(object, name.c_str()) <= 0) h5.fail(owner + " has no attribute '" + name + "'");
+  if (!attribute_exists(h5, object, name, owner)) h5.fail(owner + " has no attribute '" + name + "'");
   return h5.own(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose,
                 "cannot open attribute '" + name + "' of " + owner);
 }
@@ -567,7 +1236,7 @@ void read_arrays(const H5& h5, hid_t group, const std::string& group_path, const
     } else if (type == H5I_DATASET) {
       Array array;
       array.data = read_values<double>(h5, object.get(), H5T_NATIVE_DOUBLE, H5T_FLOAT, what, &array.shape);
-      if (H5Aexists(object.get(), "units") > 0) {
+      if (attribute_exists(h5, object.get(), "units", what)) {
         array.units = read_string_attribute(h5, object.get(), "units", what);
       }
       arrays.emplace(path, std::move(array));
@@ -688,77 +1357,15 @@ void refuse_symbolic_link(const H5& h5, const std::string& path) {
   }
 }
 
-// HDF5 1.10 decodes a global heap collection (where variable-length strings live) object by
-// object, trusting each object's size: a size 0 never advances (an endless loop), a size past
-// the collection reads past its buffer and later crashes when the file closes (reproducers in
-// tests/fuzz/hdf5_defects/). So every collection of the file is walked here first, the way
-// HDF5 will walk it (H5HG__cache_heap_deserialize: a 16-byte collection header "GCOL", version
-// 1, 3 reserved bytes, its size; then objects of a 16-byte header - index, reference count,
-// reserved, size - and the size rounded up to 8 bytes; index 0 is the free space, its size the
-// rest of the collection), and a collection HDF5 would mis-read is refused. Found by its full
-// 8-byte signature: a chance match in float data is about one in 2^64 per byte.
-void check_global_heaps(const H5& h5) {
-  const int fd = open(h5.path().c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return;  // H5Fopen reports it
-  struct stat info {};
-  if (fstat(fd, &info) != 0 || info.st_size < 16) {
-    ::close(fd);
-    return;
-  }
-  const std::size_t n = static_cast<std::size_t>(info.st_size);
-  void* map = mmap(nullptr, n, PROT_READ, MAP_PRIVATE, fd, 0);
-  ::close(fd);
-  if (map == MAP_FAILED) return;
-  const auto* bytes = static_cast<const unsigned char*>(map);
-  auto le = [](const unsigned char* p, int count) {
-    uint64_t v = 0;
-    for (int i = count - 1; i >= 0; --i) v = (v << 8) | p[i];
-    return v;
-  };
-  static const unsigned char kSignature[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};
-  std::string problem;
-  for (const void* found = memmem(bytes, n, kSignature, sizeof kSignature); found != nullptr && problem.empty();) {
-    const auto* at = static_cast<const unsigned char*>(found);
-    const std::size_t offset = static_cast<std::size_t>(at - bytes);
-    const std::string where = "global heap collection at byte " + std::to_string(offset);
-    const uint64_t size = n - offset >= 16 ? le(at + 8, 8) : 0;
-    if (size < 4096 || size > n - offset) {
-      problem = where + " declares " + std::to_string(size) + " bytes (4096 or more, within the file)";
-      break;
-    }
-    const unsigned char* end = at + size;
-    for (const unsigned char* p = at + 16; p < end && problem.empty();) {
-      const uint64_t left = static_cast<uint64_t>(end - p);
-      if (left < 16) break;  // the rest is free space
-      const uint64_t index = le(p, 2), object = le(p + 8, 8);
-      if (index > 0 && object > left - 16) {
-        problem = where + ": object " + std::to_string(index) + " of " + std::to_string(object) +
-                  " bytes reaches past the collection";
-      } else {
-        const uint64_t need = index > 0 ? 16 + (object + 7) / 8 * 8 : object;
-        if (need == 0 || need > left) {
-          problem = where + ": object " + std::to_string(index) + " declares " + std::to_string(object) +
-                    " bytes where " + std::to_string(left) + " remain";
-        } else {
-          p += need;
-        }
-      }
-    }
-    const std::size_t next = offset + 1;
-    found = next < n ? memmem(bytes + next, n - next, kSignature, sizeof kSignature) : nullptr;
-  }
-  munmap(map, n);
-  if (!problem.empty()) h5.fail("damaged file: " + problem);
-}
-
 // Opens an existing cast file and checks its format and version.
 Handle open_cast_file(const H5& h5, unsigned flags, hid_t access) {
   std::error_code error;
   if (!std::filesystem::exists(h5.path(), error)) h5.fail("cannot open cast file: no such file");
   if (H5Fis_hdf5(h5.path().c_str()) <= 0) h5.fail("not an HDF5 file");
   check_global_heaps(h5);
+  check_groups(h5, (flags & H5F_ACC_RDWR) != 0);
   Handle file = h5.own(H5Fopen(h5.path().c_str(), flags, access), H5Fclose, "cannot open cast file");
-  if (H5Aexists(file.get(), "format") <= 0) {
+  if (!attribute_exists(h5, file.get(), "format", "the root group")) {
     h5.fail(std::string("not an sfrscc_dem cast file (no root attribute 'format')"));
   }
   const std::string format = read_string_attribute(h5, file.get(), "format", "the root group");
@@ -791,7 +1398,7 @@ std::size_t count_snapshots(const H5& h5, hid_t file) {
 bool has_content(const H5& h5, hid_t file, const std::string& path, const char* attribute) {
   if (!link_exists(h5, file, path)) return false;
   const Handle group = open_group(h5, file, path);
-  return H5Aexists(group.get(), attribute) > 0;
+  return attribute_exists(h5, group.get(), attribute, "group '" + path + "'");
 }
 
 // ---------------------------------------------------------------- XDMF
@@ -1354,7 +1961,7 @@ Array CastFileReader::read_inlet_commands() const {
   const Handle dataset = h5.own(H5Dopen2(file_id_, "/inlet/commands", H5P_DEFAULT), H5Dclose, "cannot open " + what);
   table.data = read_values<double>(h5, dataset.get(), H5T_NATIVE_DOUBLE, H5T_FLOAT, what, &table.shape);
   if (table.shape.size() != 2 || table.shape[1] != 7) h5.fail(what + " is not a K×7 table");
-  if (H5Aexists(dataset.get(), "units") > 0) table.units = read_string_attribute(h5, dataset.get(), "units", what);
+  if (attribute_exists(h5, dataset.get(), "units", what)) table.units = read_string_attribute(h5, dataset.get(), "units", what);
   return table;
 }
 
@@ -1378,6 +1985,7 @@ Metadata CastFileReader::metadata() const {
   const H5 h5(path_);
   const Handle group = open_group(h5, file_id_, "/metadata");
   std::vector<std::string> names;
+  check_attribute_messages(h5, group.get(), "/metadata");
   hsize_t position = 0;
   h5.check(H5Aiterate2(group.get(), H5_INDEX_NAME, H5_ITER_INC, &position, collect_attribute_name, &names),
            "cannot list /metadata");

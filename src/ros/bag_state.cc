@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <bzlib.h>
@@ -38,9 +39,30 @@ constexpr const char* kScenarioSuffix = "/scenario";
 constexpr uint64_t kMaxChunkBytes = uint64_t{1} << 30;  // a chunk holds ~768 kB (rosbag record's default)
 constexpr const char kBagMagic[] = "#ROSBAG V2.0\n";
 
-enum BagOp : uint8_t { kMessageData = 0x02, kBagHeader = 0x03, kIndexData = 0x04, kChunk = 0x05, kChunkInfo = 0x06 };
+enum BagOp : uint8_t {
+  kMessageData = 0x02, kBagHeader = 0x03, kIndexData = 0x04, kChunk = 0x05, kChunkInfo = 0x06, kConnection = 0x07
+};
 
 constexpr uint64_t kMaxHeaderBytes = uint64_t{1} << 20;  // record headers hold a few fields
+
+// The fields of a header (a record's, or the connection header a connection record holds as
+// its data): each an int32 length, then "name=value" of that length, all within the header, as
+// ros::Header::parse reads them (it checks neither a length against the header's end nor a
+// field cut short). "" when the header holds what it declares, else what is wrong.
+std::string header_fields(const std::string& h, std::map<std::string, std::string>* fields) {
+  for (uint64_t p = 0; p < h.size();) {
+    if (h.size() - p < 4) return "field cut short";
+    uint32_t field_len = 0;
+    std::memcpy(&field_len, h.data() + p, 4);
+    p += 4;
+    if (field_len > h.size() - p) return "field of " + std::to_string(field_len) + " bytes past its header";
+    const auto eq = h.find('=', p);
+    if (eq == std::string::npos || eq >= p + field_len) return "field without '='";
+    if (fields != nullptr) (*fields)[h.substr(p, eq - p)] = h.substr(eq + 1, p + field_len - eq - 1);
+    p += field_len;
+  }
+  return "";
+}
 
 struct Record {
   std::map<std::string, std::string> fields;
@@ -58,20 +80,9 @@ Record read_record(Source& src, uint64_t at, uint64_t limit, const std::string& 
   const uint64_t header_len = src.u32(at);
   if (header_len > limit - at - 4 || header_len > kMaxHeaderBytes)
     fail("declares a header of " + std::to_string(header_len) + " bytes past the end");
-  const std::string h = src.bytes(at + 4, header_len);
   Record r;
-  for (uint64_t p = 0; p < header_len;) {
-    if (header_len - p < 4) fail("has a header field cut short");
-    uint32_t field_len = 0;
-    std::memcpy(&field_len, h.data() + p, 4);
-    p += 4;
-    if (field_len > header_len - p) fail("has a header field of " + std::to_string(field_len) + " bytes past its header");
-    const std::string field = h.substr(p, field_len);
-    const auto eq = field.find('=');
-    if (eq == std::string::npos) fail("has a header field without '='");
-    r.fields[field.substr(0, eq)] = field.substr(eq + 1);
-    p += field_len;
-  }
+  const std::string problem = header_fields(src.bytes(at + 4, header_len), &r.fields);
+  if (!problem.empty()) fail("has a header " + problem);
   const uint64_t header_end = at + 4 + header_len;
   if (limit - header_end < 4) fail("is cut short before its data");
   r.data_len = src.u32(header_end);
@@ -133,23 +144,62 @@ uint64_t field_uint(const Record& r, const std::string& name, std::size_t bytes,
 }
 
 // A compressed chunk's data as rosbag would decompress it (bzip2 or rosbag's LZ4 stream), into
-// exactly the size its header declares (already capped at kMaxChunkBytes).
+// exactly the size its header declares (already capped at kMaxChunkBytes). The memory follows
+// what the data decompresses to, not what the header declares (a damaged header of a few bytes
+// can declare a gigabyte): bzip2 is decompressed as a stream into a buffer that grows with its
+// output; LZ4 encodes at most 255 bytes per byte (a match's length costs a byte per 255), so an
+// LZ4 chunk declaring more than 255 times its bytes cannot hold what it declares.
+constexpr uint64_t kLz4MostBytesPerByte = 255;
+
+std::optional<std::string> bz2_stream(std::string& packed, uint64_t unpacked) {
+  bz_stream stream{};
+  if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) return std::nullopt;
+  stream.next_in = packed.data();
+  stream.avail_in = static_cast<unsigned int>(packed.size());
+  std::string out(std::min<uint64_t>(unpacked, uint64_t{1} << 20), '\0');
+  uint64_t done = 0;
+  bool ended = false;
+  for (;;) {
+    char probe = 0;  // room for one byte more once the declared size is reached
+    const bool full = done == out.size();
+    if (full && out.size() < unpacked) out.resize(std::min<uint64_t>(unpacked, 2 * out.size()));
+    const bool at_end = done == unpacked;
+    stream.next_out = at_end ? &probe : out.data() + done;
+    stream.avail_out = at_end ? 1u : static_cast<unsigned int>(out.size() - done);
+    const unsigned int room = stream.avail_out;
+    const int rc = BZ2_bzDecompress(&stream);
+    const unsigned int wrote = room - stream.avail_out;
+    if (at_end && wrote > 0) break;  // more than declared
+    done += wrote;
+    if (rc == BZ_STREAM_END) {
+      ended = true;
+      break;
+    }
+    if (rc != BZ_OK || (wrote == 0 && stream.avail_in == 0)) break;  // damaged, or cut short
+  }
+  BZ2_bzDecompressEnd(&stream);
+  if (!ended || done != unpacked) return std::nullopt;
+  out.resize(done);
+  return out;
+}
+
 std::string uncompressed_chunk(std::string packed, const std::string& compression, uint64_t unpacked,
                                const std::string& where) {
-  std::string out(unpacked, '\0');
-  unsigned int got = static_cast<unsigned int>(unpacked);
-  int rc = 0;
-  if (compression == "bz2") {
-    rc = BZ2_bzBuffToBuffDecompress(out.data(), &got, packed.data(), static_cast<unsigned int>(packed.size()), 0, 0);
-    rc = rc == BZ_OK ? 0 : -1;
-  } else if (compression == "lz4") {
-    rc = roslz4_buffToBuffDecompress(packed.data(), static_cast<unsigned int>(packed.size()), out.data(), &got);
-  } else {
-    throw std::runtime_error(where + ": unknown chunk compression '" + compression + "'");
-  }
-  if (rc != 0 || got != unpacked)
+  auto fail = [&] {
     throw std::runtime_error(where + ": a " + compression + " chunk that does not decompress to the " + std::to_string(unpacked) +
                              " bytes it declares");
+  };
+  if (compression == "bz2") {
+    std::optional<std::string> out = bz2_stream(packed, unpacked);
+    if (!out) fail();
+    return std::move(*out);
+  }
+  if (compression != "lz4") throw std::runtime_error(where + ": unknown chunk compression '" + compression + "'");
+  if (unpacked / kLz4MostBytesPerByte > packed.size()) fail();
+  std::string out(unpacked, '\0');
+  unsigned int got = static_cast<unsigned int>(unpacked);
+  const int rc = roslz4_buffToBuffDecompress(packed.data(), static_cast<unsigned int>(packed.size()), out.data(), &got);
+  if (rc != 0 || got != unpacked) fail();
   return out;
 }
 
@@ -159,19 +209,28 @@ void check_bag_structure(const std::string& path) {
   BagScanner bag(path);
   bool chunk_seen = false;
   std::map<uint64_t, uint64_t> message_conn;  // the last chunk's message records: offset -> connection
+  // rosbag reads its index from index_pos on, record after record, and each chunk at the
+  // chunk_pos of its chunk info, without checking that a record starts there (an offset into
+  // the middle of one reads a header length from anywhere, and allocates it): both are
+  // checked against the records walked here.
+  std::set<uint64_t> record_starts, chunk_starts, chunk_positions;
+  uint64_t index_pos = 0;
   const uint64_t size = bag.size();
   const uint64_t magic = sizeof kBagMagic - 1;
   if (size < magic || bag.bytes(0, magic) != kBagMagic) throw std::runtime_error(path + ": not a rosbag of format 2.0");
   for (uint64_t at = magic; at < size;) {
     const Record r = bag.record(at, size);
     const std::string where = path + ": damaged bag: record at byte " + std::to_string(at);
+    record_starts.insert(at);
     switch (uint8_t(r.fields.at("op")[0])) {
       case kBagHeader:
-        if (field_uint(r, "index_pos", 8, where) > size) throw std::runtime_error(where + ": index_pos past the end");
+        index_pos = field_uint(r, "index_pos", 8, where);
+        if (index_pos > size) throw std::runtime_error(where + ": index_pos past the end");
         if (field_uint(r, "conn_count", 4, where) > size || field_uint(r, "chunk_count", 4, where) > size)
           throw std::runtime_error(where + ": more connections or chunks than the file has bytes");
         break;
       case kChunk: {
+        chunk_starts.insert(at);
         const auto compression = r.fields.find("compression");
         const uint64_t unpacked = field_uint(r, "size", 4, where);
         if (compression == r.fields.end()) throw std::runtime_error(where + ": chunk without compression");
@@ -214,15 +273,33 @@ void check_bag_structure(const std::string& path) {
         }
         break;
       }
+      case kConnection: {
+        // Its data is the connection header (topic, type, md5sum, message_definition), which
+        // rosbag parses as a header when it opens the bag (readConnectionRecord, from index_pos
+        // on): a field length past it reads past rosbag's buffer. (The copies inside chunks
+        // rosbag only skips: an index entry must point at a message record, above.)
+        if (r.data_len > kMaxHeaderBytes)
+          throw std::runtime_error(where + ": a connection header of " + std::to_string(r.data_len) + " bytes");
+        const std::string problem = header_fields(bag.bytes(r.data_at, r.data_len), nullptr);
+        if (!problem.empty()) throw std::runtime_error(where + ": a connection header " + problem);
+        break;
+      }
       case kChunkInfo:
         if (field_uint(r, "count", 4, where) * 8 > r.data_len)
           throw std::runtime_error(where + ": more connection counts than its data holds");
         if (field_uint(r, "chunk_pos", 8, where) >= size) throw std::runtime_error(where + ": chunk_pos past the end");
+        chunk_positions.insert(field_uint(r, "chunk_pos", 8, where));
         break;
       default: break;
     }
     at = r.end;
   }
+  // index_pos 0: an unindexed bag, which rosbag refuses itself.
+  if (index_pos != 0 && record_starts.count(index_pos) == 0)
+    throw std::runtime_error(path + ": damaged bag: index_pos " + std::to_string(index_pos) + " is not the start of a record");
+  for (const uint64_t chunk_pos : chunk_positions)
+    if (chunk_starts.count(chunk_pos) == 0)
+      throw std::runtime_error(path + ": damaged bag: chunk_pos " + std::to_string(chunk_pos) + " is not the start of a chunk");
 }
 
 // A message's serialized bytes, after its length is checked against what a bag can hold.

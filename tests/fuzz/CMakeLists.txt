@@ -22,7 +22,10 @@ function(sfrscc_add_fuzz name)
     target_include_directories(fuzz_replay_${name} SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
     set_target_properties(fuzz_replay_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     add_test(NAME fuzz_replay_${name} COMMAND fuzz_replay_${name} ${SFRSCC_FUZZ_CORPUS}/${name})
-    set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS "io;fuzz" ENVIRONMENT "OMP_WAIT_POLICY=passive")
+    # Under ASan, as in fuzz.sh: a C allocation over 2 GB returns null, as malloc does without a
+    # sanitizer, so the reader's refusal of a file whose sizes HDF5 trusts is what is replayed.
+    set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS "io;fuzz" ENVIRONMENT "OMP_WAIT_POLICY=passive"
+      ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::allocator_may_return_null=1:max_allocation_size_mb=2048")
   endif()
 endfunction()
 

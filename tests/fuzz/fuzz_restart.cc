@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -115,14 +116,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
     }
   }
-  Cast cast(scenario(), scenario_yaml());
+  // Building a cast is most of an input's time (the fibre geometry's effective-mass
+  // eigenvalues) and most states are refused; a refused state leaves the cast as it was
+  // (Cast::restore checks everything before it changes anything), so one fresh cast serves
+  // every input until a state is restored into it, and the next input gets a new one. Should a
+  // refusal leave anything behind, the next restore into that cast fails its "fresh cast only"
+  // check with std::logic_error, which this harness reports like any other escape.
+  static std::unique_ptr<Cast> fresh;
+  if (fresh == nullptr) fresh = std::make_unique<Cast>(scenario(), scenario_yaml());
   try {
-    cast.restore(r);
+    fresh->restore(r);
   } catch (const std::invalid_argument&) {
     return 0;
   }
+  const std::unique_ptr<Cast> cast = std::move(fresh);
   try {
-    cast.advance(3);
+    cast->advance(3);
   } catch (const sfrscc::core::NumericalError&) {
   }
   return 0;

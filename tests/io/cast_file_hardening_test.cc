@@ -223,14 +223,20 @@ TEST_F(CastFileHardening, DamagedFilesGiveOneLineAndPrintNothing) {
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>()), "");
 }
 
+// A file's bytes, and where its first global heap collection ("GCOL", version 1) starts.
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+std::size_t first_global_heap(const std::string& bytes) { return bytes.find(std::string("GCOL\x01\0\0\0", 8)); }
+
 // The variable-length strings' global heap with its free-space object declaring 0 bytes (an
 // endless loop inside HDF5 1.10's H5Aread before), or an object reaching past its collection
 // (a heap overflow, then a crash when HDF5 closed the file): refused before HDF5 reads it.
 TEST_F(CastFileHardening, DamagedGlobalHeapIsRefusedBeforeHdf5ReadsIt) {
   const std::string good = sample("good.h5");
-  std::ifstream in(good, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t heap = bytes.find(std::string("GCOL\x01\0\0\0", 8));
+  const std::string bytes = bytes_of(good);
+  const std::size_t heap = first_global_heap(bytes);
   ASSERT_NE(heap, std::string::npos);
   // The first object (index 1): its size field at +8 of its header, the header at +16.
   for (const bool loop : {true, false}) {
@@ -254,6 +260,96 @@ TEST_F(CastFileHardening, DamagedGlobalHeapIsRefusedBeforeHdf5ReadsIt) {
                     loop ? "damaged file: global heap collection at byte " + std::to_string(heap) + ": object 0 declares 0 bytes"
                          : "reaches past the collection");
   }
+}
+
+// A string's heap id that its collection does not answer: the collection's first object (the
+// root attribute 'format', written first) renumbered, or made longer than the string. HDF5 1.10
+// would look the index up past its table of objects (a SEGV in H5HG_read) or copy the longer
+// object into the string's buffer; the reader refuses the file before HDF5 reads the string.
+TEST_F(CastFileHardening, StringHeapIdItsCollectionDoesNotHoldIsRefused) {
+  const std::string good = sample("good_ids.h5");
+  const std::string bytes = bytes_of(good);
+  const std::size_t heap = first_global_heap(bytes);
+  ASSERT_NE(heap, std::string::npos);
+  const std::size_t first = heap + 16;  // the first object's header: index (2 bytes), ..., size at +8
+  ASSERT_EQ(bytes[first], 1);
+  ASSERT_EQ(bytes[first + 1], 0);
+  for (const bool renumbered : {true, false}) {
+    std::string damaged = bytes;
+    if (renumbered) {
+      damaged[first + 1] = 0x7f;  // index 0x7f01: no such object
+    } else {
+      uint64_t size = 0;
+      std::memcpy(&size, damaged.data() + first + 8, 8);
+      size += 1;  // still within its 8-byte padding, so the collection itself stays sound
+      std::memcpy(&damaged[first + 8], &size, 8);
+    }
+    const std::string path = file(renumbered ? "renumbered.h5" : "longer.h5");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << damaged;
+    expect_one_line(outcome_of([&] { CastFileReader reader(path); }), path,
+                    renumbered ? "damaged file: attribute 'format' of the root group: its bytes (heap collection at "
+                               : "bytes for a string of ");
+  }
+}
+
+// A root attribute message declaring a name longer than the message, in a version-1 object
+// header (HDF5's earliest format, as files of other tools and older casts have it; it carries
+// no checksum): HDF5 1.10 would decode it past its buffer under H5Aexists (a heap overflow);
+// the reader refuses the file before HDF5 looks.
+TEST_F(CastFileHardening, DamagedAttributeMessageIsRefusedBeforeHdf5DecodesIt) {
+  const std::string good = file("good_v1_header.h5");
+  {
+    const hid_t f = H5Fcreate(good.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(f, "format_version", H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+    const int64_t version = kCastFileFormatVersion;
+    ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT64, &version), 0);
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  std::ifstream in(good, std::ios::binary);
+  std::string damaged((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Version 1 of the message: version, reserved, name size (2 bytes), ..., the name at +8.
+  const std::size_t name = damaged.find(std::string("format_version\0", 15));
+  ASSERT_NE(name, std::string::npos);
+  ASSERT_EQ(damaged[name - 8], 1);
+  ASSERT_EQ(damaged[name - 6], 15);
+  damaged[name - 5] = 0x40;  // a name of 0x400f bytes
+  const std::string path = file("attribute.h5");
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << damaged;
+  expect_one_line(outcome_of([&] { CastFileReader reader(path); }), path,
+                  "damaged file: an attribute message of the root group (object header at ");
+}
+
+// A group in HDF5's earliest format (HDF5's defaults, superblock version 0: its links in a B-tree
+// of symbol-table nodes, none with a checksum) whose symbol-table node declares more entries than
+// it has room for: HDF5 1.10 would decode them past the node's buffer, and a damaged node of the
+// fuzzer's ended in a SEGV under H5G__node_sumup. The reader walks the groups first and refuses
+// the file; the same file undamaged passes the walk (and is refused later as no cast file).
+TEST_F(CastFileHardening, DamagedSymbolTableNodeIsRefusedBeforeHdf5ReadsIt) {
+  const std::string good = file("good_symbol_table.h5");
+  {
+    const hid_t f = H5Fcreate(good.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    H5Gclose(H5Gcreate2(f, "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Fclose(f);
+  }
+  expect_one_line(outcome_of([&] { CastFileReader reader(good); }), good, "not an sfrscc_dem cast file");
+  std::ifstream in(good, std::ios::binary);
+  std::string damaged((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(damaged[8], 0) << "superblock version";
+  // The root group's node (the only one with an entry): signature, version 1, reserved, count.
+  const std::size_t node = damaged.find("SNOD");
+  ASSERT_NE(node, std::string::npos);
+  ASSERT_EQ(damaged[node + 4], 1);
+  ASSERT_EQ(damaged[node + 6], 1);
+  damaged[node + 6] = 9;  // room for 2 * leaf K = 8
+  const std::string path = file("symbol_table.h5");
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << damaged;
+  expect_one_line(outcome_of([&] { CastFileReader reader(path); }), path,
+                  "damaged file: the group of object header 96: symbol-table node at " + std::to_string(node) +
+                      " declares 9 entries (at most 8)");
 }
 
 TEST_F(CastFileHardening, ExistingFileIsNotReplacedUnlessAsked) {
