@@ -13,8 +13,9 @@
 // ~threads (0 = the scenario's), ~seed (overrides the scenario's), ~publish_clock (false),
 // ~linger (wall s to stay up after the final "done", 1.0), ~world_frame ("world"),
 // ~wait_for_subscribers (wall s, 0: before the first step, wait at most this long until every
-// subscriber the master already lists for the node's topics is connected, so that a recorder
-// started first holds the cast from its first frame; cast.sh --record sets it),
+// subscriber the master already lists for the node's topics is connected, and let the
+// publisher take the first frame before the cast goes on, so that a recorder started first
+// holds the cast from its first frame; cast.sh --record sets it),
 // ~max_marker_points (kMaxMarkerPoints: points per fibre line list at most).
 // Topics (private): fibres/poses, fibres/states, orientation, status, concrete, markers,
 // formwork (visualization_msgs/Marker, latched: the mould's edges), image/{top,side,fibres},
@@ -94,6 +95,9 @@ constexpr size_t kMaxMarkerPoints = 8000;
 // Element spheres are grouped by outer diameter in classes of this width (a SPHERE_LIST has one
 // size): each drawn sphere is within half a class (0.5 mm) of the element's diameter.
 constexpr double kElementClass_m = 1e-3;
+// Publisher queue of the small per-publish topics (status, /clock): at the quick cast's rate of
+// about 40 publishes per wall second, 1,000 hold 25 s of them, a few hundred kB.
+constexpr uint32_t kSmallMessageQueue = 1000;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -153,7 +157,14 @@ class Mailbox {
     slot_.reset();
     jobs.swap(jobs_);
     jobs_.clear();
+    cv_.notify_all();  // wait_taken
     return f || !jobs.empty() || !closed_;
+  }
+  // Main thread: waits (bounded) until the publisher thread has taken the frame in the slot,
+  // so that a later put cannot replace it.
+  void wait_taken(double timeout_s) {
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait_for(l, std::chrono::duration<double>(timeout_s), [&] { return !slot_ || closed_; });
   }
   // Service thread: waits (bounded) for the snapshot to be written.
   bool request_snapshot(std::string& message, double timeout_s) {
@@ -228,13 +239,16 @@ class Publisher {
     poses_ = pn.advertise<geometry_msgs::PoseArray>("fibres/poses", 2);
     states_ = pn.advertise<sfrscc_dem::FibreStates>("fibres/states", 2);
     orientation_ = pn.advertise<sfrscc_dem::OrientationField>("orientation", 2, true);
-    status_ = pn.advertise<sfrscc_dem::CastStatus>("status", 10, true);
+    // Small messages, one per publish: a queue that holds minutes of them, so that a subscriber
+    // (rosbag record) that gets no CPU for a while loses none (roscpp drops the oldest of a full
+    // queue; with 10, a recorder starved for a quarter of a second missed the cast's start).
+    status_ = pn.advertise<sfrscc_dem::CastStatus>("status", kSmallMessageQueue, true);
     concrete_ = pn.advertise<sensor_msgs::PointCloud2>("concrete", 2);
     markers_ = pn.advertise<visualization_msgs::MarkerArray>("markers", 2);
     img_top_ = pn.advertise<sensor_msgs::Image>("image/top", 2, true);
     img_side_ = pn.advertise<sensor_msgs::Image>("image/side", 2, true);
     img_fibres_ = pn.advertise<sensor_msgs::Image>("image/fibres", 2, true);
-    if (publish_clock_) clock_ = pn.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    if (publish_clock_) clock_ = pn.advertise<rosgraph_msgs::Clock>("/clock", kSmallMessageQueue);
     const ros::Time t0 = sim_stamps_ ? ros::Time(cast.progress().time_s) : ros::Time::now();
     // The formwork frame, as tf2_ros's static broadcaster would send it (latched /tf_static).
     tf_static_ = pn.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
@@ -959,6 +973,7 @@ int main(int argc, char** argv) {
     opt.force = force;
     // A block never spans more than one pour check, so a command is in force at the next one.
     opt.block_s = std::min({publish_period, 0.005, double(cast.pour_every_steps()) * cast.time_step_s()});
+    bool first_frame = true;
     opt.on_step_block = [&](const sim::Cast& c) {
       apply_commands(cast);
       if (!ros::ok()) g_stop = true;
@@ -972,6 +987,11 @@ int main(int argc, char** argv) {
         }
         next_publish = next_tick(sim0, publish_period, t);
         box.put(std::move(f));
+        // A frame still in the slot is replaced by the next (the cast never waits for ROS), but
+        // a recorder waited for (~wait_for_subscribers) gets the cast's first frame: on a busy
+        // machine the publisher thread may not run before the next block ends.
+        if (first_frame && wait_for_subscribers_s > 0) box.wait_taken(wait_for_subscribers_s);
+        first_frame = false;
       }
       // run_cast renders the final images in this thread next: keep the publisher's renderer idle.
       if (c.done() && !render_lock.owns_lock()) render_lock.lock();

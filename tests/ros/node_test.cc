@@ -118,12 +118,16 @@ class NodeTest : public ::testing::Test {
   }
   void TearDown() override { stop(node_, SIGINT); }
 
+  // One thread: ctest -j2 runs another multi-threaded test beside this one, and on a 2-core
+  // machine a two-thread node then waits at every barrier for a descheduled thread (the quick
+  // cast, about 4 s alone, had 27,040 of its 30,856 steps done after 78 s). The engine's threads
+  // are the engine tests' subject, not this suite's.
   pid_t start_node(const fs::path& out, double image_period, const std::string& scenario = SFRSCC_QUICK_SCENARIO,
                    const std::vector<std::string>& extra = {}) {
     std::vector<std::string> args{SFRSCC_NODE_EXE, "__name:=sfrscc_dem_node",
                                   "_scenario:=" + scenario, "_output_dir:=" + out.string(),
                                   "_publish_period:=0.01", "_image_period:=" + std::to_string(image_period), "_publish_clock:=true",
-                                  "_threads:=2", "_linger:=3.0"};
+                                  "_threads:=1", "_linger:=3.0"};
     args.insert(args.end(), extra.begin(), extra.end());
     return spawn(args);
   }
