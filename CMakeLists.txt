@@ -48,7 +48,10 @@ if(SFRSCC_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 if(SFRSCC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -g1 (after RelWithDebInfo's -g, so it wins): line tables are all a sanitizer's stack trace
+  # needs; full debug information made the compilation about a quarter slower (world_forces.cc
+  # under ASan+UBSan: 50 s user with -g, 39 s with -g1).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -5,8 +5,17 @@ function(sfrscc_add_gtest name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "OMP_WAIT_POLICY=passive;MESA_SHADER_CACHE_DISABLE=true")
+  # One variable: discovery passes PROPERTIES on as one flat list, so a second ENVIRONMENT item
+  # would not reach the tests. (Mesa's shader cache: the renderer switches it off itself.)
+  set(env "OMP_WAIT_POLICY=passive")
+  if("slow" IN_LIST T_LABELS)
+    # One ctest entry for the whole executable: gtest discovery passes its properties on as one
+    # flat list, so a second label would not survive it.
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${env}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${env}")
+  endif()
 endfunction()
 
 add_subdirectory(core)
