@@ -1,6 +1,5 @@
-// Internal: the Verlet pair list of World (structure of arrays, in key order, or with owners
-// stored owner by owner, each owner's in key order), with what the thread partition
-// (core/thread_partition.h) adds to it, and the sphere ids of its keys.
+// Internal: the Verlet pair list of World (structure of arrays, sorted by key), with what the
+// thread partition (core/thread_partition.h) adds to it, and the sphere ids of its keys.
 #pragma once
 
 #include <omp.h>
@@ -34,16 +33,8 @@ inline PairClass classify(uint32_t a, uint32_t b) {
 }  // namespace sphere_id
 
 struct PairList {
-  // Key = (a << 32) | b with sphere ids a < b (elements < fibre members < walls): the user's
-  // numbering, which fixes every sum's order and the restart state.
+  // Key = (a << 32) | b with sphere ids a < b (elements < fibre members < walls).
   std::vector<uint64_t> key;
-  // The same pair as (ia << 32) | ib with the elements' indices in World's internal arrays
-  // (lay_out_by_owner, core/thread_partition.h); members and walls as in the key. What the pair
-  // loop reads; equal to key when the elements are not renumbered.
-  std::vector<uint64_t> slot;
-  // The storage index of the pair of each rank in key order (lay_out_by_owner stores each
-  // owner's pairs together); empty: the storage is in key order. By rank: at_rank.
-  std::vector<uint32_t> key_order;
   std::vector<PairClass> cls;
   std::vector<ContactHistory> hist;
   std::vector<uint32_t> law;       // ball–ball: index into ball_ball_law
@@ -52,8 +43,7 @@ struct PairList {
   // (below) and read by the gather of that side's sphere.
   std::vector<Vec3> force_on_a_N, torque_a_N_m, torque_b_N_m;
   std::vector<uint8_t> active;
-  // Gather lists (CSR): entries are pair*2 + side (0: the pair's a, 1: its b), each row in key
-  // order. Element rows are indexed like the elements in World's internal arrays.
+  // Gather lists (CSR): entries are pair*2 + side (0: the pair's a, 1: its b).
   std::vector<uint32_t> element_offset, element_entry, member_offset, member_entry;
   // Owners (core/thread_partition.h, at each rebuild). With T > 1 threads each sphere (element, fibre member) is
   // owned by one of T slabs of space, and owner_pairs[o] lists, in pair order, the pairs whose a
@@ -70,9 +60,7 @@ struct PairList {
   // from its row (gather_member_row) before they add the fibre's members.
   std::vector<uint8_t> member_boundary;
   // The elements of each owner, ascending: the kick and the drift move each element on the
-  // thread that evaluates its pairs, so that its data stay in that core's cache. After
-  // lay_out_by_owner these (and boundary_elements, owner_boundary_elements) are indices in
-  // World's internal arrays, each owner's a contiguous range.
+  // thread that evaluates its pairs, so that its data stay in that core's cache.
   std::vector<std::vector<uint32_t>> owner_elements;
   std::vector<std::vector<uint32_t>> owner_boundary_elements;  // of those, the boundary ones
   // The cut (axis, owner_cut_m: the T - 1 slab boundaries), the estimated work of each owner,
@@ -86,8 +74,6 @@ struct PairList {
   std::vector<uint8_t> member_touched;
 
   size_t size() const { return key.size(); }
-  // The storage index of the pair of rank r in key order.
-  size_t at_rank(size_t r) const { return key_order.empty() ? r : size_t(key_order[r]); }
 
   // Called by every thread of a team: body(e) for this thread's elements, those of its owners
   // (so that an element's data stay in the cache of the core that evaluates its pairs), or a
@@ -105,7 +91,6 @@ struct PairList {
   }
   void resize(size_t n) {
     key.resize(n);
-    slot.resize(n);
     cls.resize(n);
     hist.resize(n);
     law.resize(n);

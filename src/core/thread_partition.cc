@@ -31,9 +31,7 @@ namespace {
 // the pair list and along the element arrays. A change of owner between neighbouring entries
 // puts both threads' data in one cache line, which then moves between the cores at every step:
 // on B1b (elements numbered x fastest) slabs along x made two threads 25 % slower than slabs
-// along y or z. With the elements and pairs laid out by owner afterwards (lay_out_by_owner)
-// their order changes owner only T - 1 times on any axis: the boundary spheres and the owner
-// changes along the fibre members (kept in the user's order) count.
+// along y or z.
 // The spheres of a pair list as one index range: elements [0, ne), then fibre members.
 struct Spheres {
   const std::vector<Vec3>& X;
@@ -82,7 +80,7 @@ std::vector<double> bin_work(const PairList& P, const PairList& prev, const Sphe
 }
 
 AxisCut cut_along(const PairList& P, const PairList& prev, const Spheres& S, const std::vector<double>& pair_work, int axis,
-                  const Vec3& lo, const Vec3& hi, int T, bool laid_out) {
+                  const Vec3& lo, const Vec3& hi, int T) {
   AxisCut c;
   const double extent_m = hi[axis] - lo[axis];
   if (!(extent_m > 0)) return c;
@@ -112,13 +110,13 @@ AxisCut cut_along(const PairList& P, const PairList& prev, const Spheres& S, con
   const size_t np = P.size();
   for (size_t p = 0; p < np; ++p) {
     const size_t sa = S.of(uint32_t(P.key[p] >> 32));
-    if (!laid_out && p > 0 && c.owner_of[sa] != c.owner_of[S.of(uint32_t(P.key[p - 1] >> 32))]) ++changes;
+    if (p > 0 && c.owner_of[sa] != c.owner_of[S.of(uint32_t(P.key[p - 1] >> 32))]) ++changes;
     const uint32_t b = uint32_t(P.key[p]);
     if (is_wall(b)) continue;
     const size_t sb = S.of(b);
     if (c.owner_of[sa] != c.owner_of[sb]) c.boundary[sa] = c.boundary[sb] = 1;
   }
-  for (size_t i = laid_out ? S.ne + 1 : 1; i < S.ne + S.ns; ++i) changes += c.owner_of[i] != c.owner_of[i - 1];
+  for (size_t i = 1; i < S.ne + S.ns; ++i) changes += c.owner_of[i] != c.owner_of[i - 1];
   c.score = changes + size_t(std::count(c.boundary.begin(), c.boundary.end(), uint8_t(1)));
   return c;
 }
@@ -139,8 +137,7 @@ void clear_owners(PairList& P) {
 
 }  // namespace
 
-void assign_owners(PairList& P, const PairList& prev, const std::vector<Vec3>& X, const std::vector<Vec3>& XM, int threads,
-                   bool laid_out) {
+void assign_owners(PairList& P, const PairList& prev, const std::vector<Vec3>& X, const std::vector<Vec3>& XM, int threads) {
   clear_owners(P);
   const size_t np = P.size();
   if (threads < 2 || long(np) <= kParallelMin) return;
@@ -159,7 +156,7 @@ void assign_owners(PairList& P, const PairList& prev, const std::vector<Vec3>& X
   // The three axes' cuts are independent: one per thread; the best as in axis order.
   std::array<AxisCut, 3> cuts;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int axis = 0; axis < 3; ++axis) cuts[size_t(axis)] = cut_along(P, prev, S, pair_work, axis, lo, hi, T, laid_out);
+  for (int axis = 0; axis < 3; ++axis) cuts[size_t(axis)] = cut_along(P, prev, S, pair_work, axis, lo, hi, T);
   AxisCut best;
   for (int axis = 0; axis < 3; ++axis)
     if (cuts[size_t(axis)].score < best.score) {
@@ -192,64 +189,6 @@ void assign_owners(PairList& P, const PairList& prev, const std::vector<Vec3>& X
       P.boundary_members.push_back(uint32_t(s));
       P.member_boundary[s] = 1;
     }
-}
-
-std::vector<uint32_t> lay_out_by_owner(PairList& P, size_t ne, bool renumber) {
-  const size_t np = P.size();
-  P.key_order.clear();
-  if (!renumber || P.owner_pairs.empty()) {
-    P.slot = P.key;
-    return {};
-  }
-  // The elements: owner by owner, ascending within an owner.
-  std::vector<uint32_t> user_of, internal_of(ne);
-  user_of.reserve(ne);
-  for (const auto& list : P.owner_elements) user_of.insert(user_of.end(), list.begin(), list.end());
-  for (size_t i = 0; i < ne; ++i) internal_of[user_of[i]] = uint32_t(i);
-  auto internal = [&](uint32_t id) { return is_member(id) || is_wall(id) ? id : internal_of[id]; };
-  // The pairs: owner by owner, each owner's in key order (its list is ascending).
-  std::vector<uint32_t> old_of;  // the key rank stored at each new index
-  old_of.reserve(np);
-  for (auto& list : P.owner_pairs) {
-    const uint32_t first = uint32_t(old_of.size());
-    old_of.insert(old_of.end(), list.begin(), list.end());
-    for (size_t k = 0; k < list.size(); ++k) list[k] = first + uint32_t(k);
-  }
-  P.key_order.resize(np);
-  for (size_t q = 0; q < np; ++q) P.key_order[old_of[q]] = uint32_t(q);
-  auto permute = [&](auto& v) {
-    auto moved = v;
-    for (size_t q = 0; q < np; ++q) moved[q] = v[old_of[q]];
-    v.swap(moved);
-  };
-  permute(P.key);
-  permute(P.cls);
-  permute(P.hist);
-  permute(P.law);
-  permute(P.active);
-  permute(P.gathered_side);
-  P.slot.resize(np);
-  for (size_t q = 0; q < np; ++q) {
-    const uint32_t a = uint32_t(P.key[q] >> 32), b = uint32_t(P.key[q]);
-    P.slot[q] = (uint64_t(internal(a)) << 32) | internal(b);
-  }
-  // The gather rows: element rows by internal index, every entry to its pair's new index, each
-  // row's entries in the order they had (key order).
-  auto moved_entry = [&](uint32_t entry) { return (P.key_order[entry >> 1] << 1) | (entry & 1); };
-  std::vector<uint32_t> offset(ne + 1, 0), entry(P.element_entry.size());
-  for (size_t i = 0; i < ne; ++i) {
-    const uint32_t u = user_of[i], n = P.element_offset[u + 1] - P.element_offset[u];
-    offset[i + 1] = offset[i] + n;
-    for (uint32_t k = 0; k < n; ++k) entry[offset[i] + k] = moved_entry(P.element_entry[P.element_offset[u] + k]);
-  }
-  P.element_offset.swap(offset);
-  P.element_entry.swap(entry);
-  for (uint32_t& e : P.member_entry) e = moved_entry(e);
-  for (auto* lists : {&P.owner_elements, &P.owner_boundary_elements})
-    for (auto& list : *lists)
-      for (uint32_t& e : list) e = internal_of[e];
-  for (uint32_t& e : P.boundary_elements) e = internal_of[e];
-  return user_of;
 }
 
 namespace {

@@ -16,19 +16,8 @@ namespace sfrscc::core {
 // along one axis, balanced by the estimated and measured work of the previous list `prev`),
 // the owner lists of pairs and elements, and the boundary spheres with their gathered sides.
 // One thread or a short list: no owners (the pair loop then adds every force directly).
-// `laid_out`: lay_out_by_owner follows (the axis is chosen by the boundary alone).
 void assign_owners(PairList& P, const PairList& prev, const std::vector<Vec3>& element_position_m,
-                   const std::vector<Vec3>& member_position_m, int threads, bool laid_out);
-
-// The memory layout that lets the threads work apart, after assign_owners: the elements'
-// internal order (the returned list: the user index of each internal index) puts each owner's
-// elements together, in ascending user index (the order in which its pairs reach them); the
-// pairs are stored owner by owner, each owner's in key order (PairList::key_order), with
-// PairList::slot, the gather rows and the owner lists in internal indices. Two threads then
-// write to cache lines of their own (forces, velocities, positions, histories) but at the
-// boundary. Every sphere still sums its pairs in key order: the results do not change.
-// Without owners, or with `renumber` false: nothing moves (slot = key), and the list is empty.
-std::vector<uint32_t> lay_out_by_owner(PairList& P, size_t elements, bool renumber);
+                   const std::vector<Vec3>& member_position_m, int threads);
 
 // Called by every thread of a team after its pair loop and the team's barrier, with owners:
 // each boundary element's sum from its gather row in pair order, gravity first. Each owner

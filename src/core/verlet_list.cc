@@ -498,20 +498,13 @@ void VerletList::carry_histories(const ListBodies& b, const std::vector<uint64_t
     const long T = omp_get_num_threads(), t = omp_get_thread_num();
     const long i0 = n * t / T, i1 = n * (t + 1) / T;
     if (i0 < i1) {
-      // The previous list by rank in key order (its storage may be laid out by owner).
-      auto prev_key = [&](size_t r) { return prev.key[prev.at_rank(r)]; };
-      size_t j = 0, hi = prev.size();
-      while (j < hi) {  // the first rank whose key is not below keys[i0]
-        const size_t mid = j + (hi - j) / 2;
-        if (prev_key(mid) < keys[size_t(i0)]) j = mid + 1;
-        else hi = mid;
-      }
+      size_t j = size_t(std::lower_bound(prev.key.begin(), prev.key.end(), keys[size_t(i0)]) - prev.key.begin());
       for (long il = i0; il < i1; ++il) {
         const size_t i = size_t(il);
         next.key[i] = keys[i];
         next.cls[i] = classify(uint32_t(keys[i] >> 32), uint32_t(keys[i]));
-        while (j < prev.size() && prev_key(j) < keys[i]) ++j;
-        next.hist[i] = (j < prev.size() && prev_key(j) == keys[i]) ? prev.hist[prev.at_rank(j)] : ContactHistory{};
+        while (j < prev.size() && prev.key[j] < keys[i]) ++j;
+        next.hist[i] = (j < prev.size() && prev.key[j] == keys[i]) ? prev.hist[j] : ContactHistory{};
         next.active[i] = 0;
       }
     }
@@ -569,22 +562,9 @@ void VerletList::rebuild(const ListBodies& b, StepStats& stats, PhaseClock& cloc
   clock.part(RebuildPart::kHistories, lap_s);
   build_gather_rows(next, keys, ne, nm);
   clock.part(RebuildPart::kRows, lap_s);
-  assign_owners(next, prev, b.elements.position_m, b.fibres.member_position_m, omp_get_max_threads(), b.renumber);
-  stats.boundary_spheres = next.boundary_elements.size() + next.boundary_members.size();
-  // The internal order, and the displacement tests' arrays in it.
-  element_order_ = lay_out_by_owner(next, ne, b.renumber);
-  if (!element_order_.empty()) {
-    auto permute = [&](auto& v) {
-      auto moved = v;
-      for (size_t i = 0; i < ne; ++i) moved[i] = v[element_order_[i]];
-      v.swap(moved);
-    };
-    permute(element_ref_m_);
-    permute(element_skin_m_);
-    permute(element_wall_);
-    permute(element_wall_slack_m_);
-  }
+  assign_owners(next, prev, b.elements.position_m, b.fibres.member_position_m, omp_get_max_threads());
   clock.part(RebuildPart::kPartition, lap_s);
+  stats.boundary_spheres = next.boundary_elements.size() + next.boundary_members.size();
   // The member sums are scratch of every step: keep their storage (12 MB for the C3 cube)
   // instead of allocating it again after each rebuild.
   next.member_force_N.swap(pairs_->member_force_N);

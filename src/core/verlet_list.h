@@ -31,9 +31,6 @@ struct ListBodies {
   const std::vector<Wall>& walls;
   double dt_s;
   int64_t step;  // the step index of the positions (the reference frame's clock)
-  // Lay the elements out by owner (lay_out_by_owner, core/thread_partition.h): World then
-  // steps them in element_order().
-  bool renumber;
 };
 
 class VerletList {
@@ -57,8 +54,6 @@ class VerletList {
     rebuild_needed_ = true;
     proxy_pairs_valid_ = false;
   }
-  // Bodies added: the world's internal arrays are gone until the next rebuild (which is due).
-  void clear_element_order() { element_order_.clear(); }
   bool rebuild_needed() const { return rebuild_needed_; }
 
   // The displacement tests of the list (only the sign is used: > 0 when a rebuild is due).
@@ -97,13 +92,8 @@ class VerletList {
   // of bodies not in the list).
   bool walls_moved_half_skin(const std::vector<Wall>& walls) const;
   // The list for the bodies' present poses; the histories of pairs still listed are carried.
-  // `clock` times the parts when on (World::set_phase_timing). The bodies are in the user's
-  // order; from the rebuild on, the pairs (PairList::slot, the rows, the owner lists) and the
-  // displacement tests (element_excess) take the elements in element_order().
+  // `clock` times the parts when on (World::set_phase_timing).
   void rebuild(const ListBodies& b, StepStats& stats, PhaseClock& clock);
-  // The user index of each element in the internal order of the last rebuild; empty: the
-  // user's order (no renumbering, or bodies added since).
-  const std::vector<uint32_t>& element_order() const { return element_order_; }
   // The walls' displacements as the reference of walls_moved_half_skin.
   void mark_walls(const std::vector<Wall>& walls);
 
@@ -172,10 +162,6 @@ class VerletList {
   double ball_ball_pad_max_m_ = 0;       // largest list_pad_m of ball-ball over the elements
   std::vector<Vec3> wall_ref_m_;         // wall displacement at the last rebuild
   bool rebuild_needed_ = true;
-  // Internal order of the elements (element_order()). The arrays of the displacement tests
-  // (element_ref_m_, element_skin_m_, element_wall_, element_wall_slack_m_) are in this order
-  // between rebuilds; a rebuild writes them afresh in the user's order before it reads them.
-  std::vector<uint32_t> element_order_;
 };
 
 }  // namespace sfrscc::core

@@ -61,7 +61,6 @@ uint32_t World::add_element(const Vec3& x, double rc, double ro, double m, const
   E.fixed.push_back(0);
   const uint32_t e = uint32_t(E.size() - 1);
   list_.add_element(e, x, rc, ro);
-  list_.clear_element_order();
   invalidate();
   return e;
 }
@@ -171,7 +170,6 @@ void World::update_fibre_angular_velocity() {
 // B1a a step takes 0.2 ms on one core, and at two threads each parallel loop cost about 5 us;
 // here each element stays with the thread that evaluates its pairs (PairList::for_own_elements).
 World::BetweenForces World::between_forces(bool close, bool open) {
-  if (!hot_current_) gather_elements();
   const long ne = long(elements_.size()), nf = long(fibres_.size());
   double excess = -1, sum = 0;
   const Vec3 shift = list_.frame_shift_m(step_count_ + 1);  // the drift takes the bodies to the next step
@@ -182,7 +180,7 @@ World::BetweenForces World::between_forces(bool close, bool open) {
   {
     const int tid = omp_get_thread_num();
     phases_.mark(tid, StepPhase::kForkJoin);
-    const BetweenForces b = between_on_team(close, open, shift, shift_norm, false, false);
+    const BetweenForces b = between_on_team(close, open, shift, shift_norm);
     excess = b.excess;
     sum = b.finite_sum;
     phases_.mark(tid, StepPhase::kBetweenForces);
@@ -193,10 +191,9 @@ World::BetweenForces World::between_forces(bool close, bool open) {
 
 // Called by every thread of a team: this thread's share (its owners' elements, a static share of
 // the fibres), without a barrier at the end; returns the thread's partial excess and sum.
-World::BetweenForces World::between_on_team(bool close, bool open, const Vec3& shift_m, double shift_norm_m, bool gather,
-                                            bool scatter) {
+World::BetweenForces World::between_on_team(bool close, bool open, const Vec3& shift_m, double shift_norm_m) {
   const double h = 0.5 * dt_s_, dt = dt_s_;
-  auto& E = hot();
+  auto& E = elements_;
   auto& F = fibres_;
   const FibreIntegrator fibre = fibre_integrator();
   const long ne = long(E.size()), nf = long(F.size());
@@ -204,7 +201,6 @@ World::BetweenForces World::between_on_team(bool close, bool open, const Vec3& s
   const Vec3 shift = shift_m;  // a local: the stores to the bodies cannot alias it
   const double shift_norm = shift_norm_m;
   list_.pairs().for_own_elements(ne, [&](size_t e) {
-    if (gather) copy_in(e);
     if (close) {
       kick_element(E, e, h);
       sum += E.position_m[e].sum() + E.velocity_m_per_s[e].sum() + E.force_N[e].sum();
@@ -214,7 +210,6 @@ World::BetweenForces World::between_on_team(bool close, bool open, const Vec3& s
       drift_element(E, e, dt);
       excess = std::max(excess, list_.element_excess(E, e, shift, shift_norm));
     }
-    if (scatter) copy_out(e);
   });
 #pragma omp for schedule(static) nowait
   for (long fl = 0; fl < nf; ++fl) {
@@ -248,16 +243,15 @@ double component_sum(const std::vector<Vec3>& a) {
 }
 }  // namespace
 
-void World::check_finite() {
+void World::check_finite() const {
   // Fast path, once per step: one streaming sum over the checked arrays. A non-finite sum (a NaN,
   // an inf, or, harmlessly, an overflow of huge finite values) sends us to the scan below, which
-  // names the first bad body (in the user's order).
-  const ElementArrays& H = hot();
-  const double sum = component_sum(H.position_m) + component_sum(H.velocity_m_per_s) + component_sum(H.force_N) +
-                     component_sum(fibres_.position_m) + component_sum(fibres_.velocity_m_per_s) +
-                     component_sum(fibres_.force_N) + component_sum(fibres_.torque_N_m);
+  // names the first bad body.
+  const double sum = component_sum(elements_.position_m) + component_sum(elements_.velocity_m_per_s) +
+                     component_sum(elements_.force_N) + component_sum(fibres_.position_m) +
+                     component_sum(fibres_.velocity_m_per_s) + component_sum(fibres_.force_N) +
+                     component_sum(fibres_.torque_N_m);
   if (std::isfinite(sum)) return;
-  if (stepping_) scatter_elements();
   for (size_t e = 0; e < elements_.size(); ++e) {
     if (!elements_.position_m[e].allFinite() || !elements_.velocity_m_per_s[e].allFinite() ||
         !elements_.force_N[e].allFinite()) {
@@ -282,39 +276,9 @@ void World::move_walls(double t_s) {
   for (Wall& w : walls_) set_wall_time(w, t_s);
 }
 
-// The list is built in the user's order (its keys, rows and owners are those of any thread
-// count), then laid out by owner; the elements follow into the new internal order.
 void World::rebuild(int64_t step) {
-  if (stepping_) scatter_elements();  // outside step() elements() holds the state
   if (config_.periodic.any()) wrap_into_box();
-  list_.rebuild(ListBodies{elements_, fibres_, fibre_geometry_, walls_, dt_s_, step, !mortar_drag_on()}, stats_, phases_);
-  gather_elements();
-}
-
-void World::size_internal_elements() {
-  ElementArrays& I = internal_elements_;
-  const size_t ne = elements_.size();
-  for (auto* v : {&I.position_m, &I.velocity_m_per_s, &I.angular_velocity_rad_per_s, &I.force_N, &I.torque_N_m}) v->resize(ne);
-  for (auto* v : {&I.core_radius_m, &I.outer_radius_m, &I.mass_kg, &I.inertia_kg_m2}) v->resize(ne);
-  I.fixed.resize(ne);
-}
-
-void World::gather_elements() {
-  hot_current_ = true;
-  const std::vector<uint32_t>& order = list_.element_order();
-  if (order.empty()) return;
-  if (order.size() != elements_.size()) {  // bodies added: the user's order until the rebuild
-    list_.clear_element_order();
-    return;
-  }
-  size_internal_elements();
-  for (size_t i = 0; i < order.size(); ++i) copy_in(i);
-}
-
-void World::scatter_elements() {
-  if (!hot_current_) return;
-  hot_current_ = false;
-  for (size_t i = 0; i < list_.element_order().size(); ++i) copy_out(i);
+  list_.rebuild(ListBodies{elements_, fibres_, fibre_geometry_, walls_, dt_s_, step}, stats_, phases_);
 }
 
 // Periodic axes: every centre back into [0, L) before the list is built (its reference poses
@@ -333,9 +297,8 @@ void World::wrap_into_box() {
 }
 
 void World::compute_forces() {
-  if (!hot_current_) gather_elements();
   update_fibre_angular_velocity();
-  finish_forces(list_.needs_rebuild(hot(), fibres_, step_count_), step_count_);
+  finish_forces(list_.needs_rebuild(elements_, fibres_, step_count_), step_count_);
 }
 
 void World::rebuild_if_due(bool moved_half_skin, int64_t step) {
@@ -361,17 +324,6 @@ void World::step(int n) {
   if (!(dt_s_ > 0)) set_time_step(stable_time_step_s());
   if (n <= 0) return;
   const double start_s = phases_.lap();
-  // The internal order from elements() (the caller may have changed it), and back at the end,
-  // also when a NumericalError leaves: in the team's first and last passes, or on their own.
-  stepping_ = true;
-  hot_current_ = false;
-  struct Back {
-    World& w;
-    ~Back() {
-      w.scatter_elements();
-      w.stepping_ = false;
-    }
-  } back{*this};
   if (!forces_valid_) {
     update_members();
     move_walls(time_s_);
@@ -430,19 +382,12 @@ void World::step(int n) {
 // bits do not depend on the thread count, nor on how the steps are split into teams.
 World::Team World::run_team(int steps, bool open_first) {
   size_member_sums();
-  // The elements from elements(): in the opening pass, each thread its own; else here.
-  const bool gather = open_first && !hot_current_ && !list_.element_order().empty() &&
-                      list_.element_order().size() == elements_.size();
-  if (gather) size_internal_elements();
-  else if (!hot_current_) gather_elements();
-  hot_current_ = true;
   struct alignas(64) Slot {  // a cache line per thread
     double excess, finite_sum;
     size_t active;
   };
   std::vector<Slot> slots(size_t(std::max(1, omp_get_max_threads())));
-  Team result{0, -1, 0, false, false};
-  const bool scatter_last = !list_.element_order().empty();
+  Team result{0, -1, 0, false};
   const bool fibres = fibres_.size() > 0;
   const int64_t step0 = step_count_;  // the team's positions are those of step0 + 1 at its start
   // The stop request as thread 0 read it before the end-of-step barrier: every thread reads
@@ -463,7 +408,7 @@ World::Team World::run_team(int steps, bool open_first) {
       // decision every thread takes alike from every thread's excess: a rebuild is due before
       // the forces (on the calling thread: the team ends), or the step goes on here.
       const Vec3 shift = list_.frame_shift_m(step0 + 1);
-      const BetweenForces b = between_on_team(false, true, shift, shift.norm(), gather, false);
+      const BetweenForces b = between_on_team(false, true, shift, shift.norm());
       slots[size_t(tid)] = {b.excess, 0.0, 0};
       phases_.mark(tid, StepPhase::kBetweenForces);
 #pragma omp barrier
@@ -473,7 +418,7 @@ World::Team World::run_team(int steps, bool open_first) {
       // The slots are written again only after the pair loop's barrier (a team of more than
       // one thread has owners, hence that barrier), when every thread has read them.
       rebuild_first = excess > 0 || list_.rebuild_needed() || list_.walls_moved_half_skin(walls_);
-      if (rebuild_first && tid == 0) result = {0, excess, 0, false, false};
+      if (rebuild_first && tid == 0) result = {0, excess, 0, false};
     }
     for (int k = 1; !rebuild_first; ++k) {
       const size_t active = pairs_on_team();
@@ -487,8 +432,7 @@ World::Team World::run_team(int steps, bool open_first) {
       }
       const bool more = k < steps && !stop;
       const Vec3 shift = list_.frame_shift_m(step0 + k + 1);
-      // The call's last step: each thread writes its elements back to elements() as it closes them.
-      const BetweenForces b = between_on_team(true, more, shift, shift.norm(), false, !more && scatter_last);
+      const BetweenForces b = between_on_team(true, more, shift, shift.norm());
       slots[size_t(tid)] = {b.excess, b.finite_sum, active};
       phases_.mark(tid, StepPhase::kBetweenForces);
       if (tid == 0) {
@@ -510,7 +454,7 @@ World::Team World::run_team(int steps, bool open_first) {
       // thread has read them.
       if (!more || !std::isfinite(sum) || excess > 0 || list_.walls_moved_half_skin(walls_)) {
         if (tid == 0) {
-          result = {k, excess, sum, k < steps && !more, !more && scatter_last};
+          result = {k, excess, sum, k < steps && !more};
           size_t contacts = 0;
           for (int t = 0; t < nth; ++t) contacts += slots[size_t(t)].active;
           stats_.contacts = contacts;
@@ -523,7 +467,6 @@ World::Team World::run_team(int steps, bool open_first) {
   phases_.mark(0, StepPhase::kForkJoin);  // the join, on the calling thread
   stats_.pairs = list_.pairs().size();
   forces_valid_ = true;
-  if (result.scattered) hot_current_ = false;  // elements() holds the state
   return result;
 }
 

@@ -6,20 +6,8 @@
 //   core/thread_partition.h  the owners of the pair loop and the boundary gather
 //   core/integrator.h        kick, drift and the fibres' free rotor
 //   world_forces.cc          the pair loop and the sums onto the bodies
-// Data-oriented: structure of arrays per body kind, pair data in parallel arrays, no allocation
-// in the force loop. Every sum onto a body adds its pairs in pair-key order (the user's
-// numbering), so the results do not depend on the thread count.
-//
-// Two orders of the elements. The user's (add_element's ids) is that of everything public:
-// elements(), pair keys, contact_state(), pair_forces(), restarts. With owners (two threads or
-// more, core/thread_partition.h) the stepping works on an internal copy laid out by owner
-// (VerletList::element_order(): each thread's elements together, ascending within it), and
-// stores the pairs owner by owner, so that the threads do not write to the same cache lines.
-// step() copies elements() into that order at its start and back at its end (and around each
-// rebuild, which runs in the user's order), so a caller may read and write elements() between
-// calls as before. Per body the operations are the same, per sum the order of its terms too:
-// the internal order changes no bit. Fibres stay in the user's order; with the mortar's drag
-// (which sums over the whole element arrays) the elements do too.
+// Data-oriented: structure of arrays per body kind, pair data in parallel arrays sorted by pair
+// key (deterministic for any thread count), no allocation in the force loop.
 #pragma once
 
 #include <atomic>
@@ -126,9 +114,6 @@ class World {
   PhaseTimes phase_times() const { return phases_.times(); }
   // Call after moving bodies by hand: positions changed, pair list and forces must be rebuilt.
   void invalidate();
-  // The user index of each element in the internal order of the stepping (laid out by owner at
-  // the last rebuild); empty: the user's order. Diagnostics and tests; no result depends on it.
-  const std::vector<uint32_t>& element_order() const { return list_.element_order(); }
 
   // The contact forces of the last force evaluation, one entry per active body pair contact
   // (sphere pair), for the virial stress of a cell (analysis/rheology.h). Recorded only while
@@ -183,16 +168,12 @@ class World {
     double finite_sum;  // sum of the checked state (closing): finite iff every value is
   };
   BetweenForces between_forces(bool close, bool open);
-  // gather / scatter: each thread copies its own elements from elements() before the pass
-  // (gather_elements' copy, element by element) or back after it (scatter_elements').
-  BetweenForces between_on_team(bool close, bool open, const Vec3& frame_shift_m, double frame_shift_norm_m,
-                                bool gather = false, bool scatter = false);
+  BetweenForces between_on_team(bool close, bool open, const Vec3& frame_shift_m, double frame_shift_norm_m);
   // Steps run by one team of threads (World::run_team): how many, and the last pass's results.
   struct Team {
     int steps;
     double excess, finite_sum;
     bool stopped;  // ended early by the stop request, at a whole step
-    bool scattered;  // the last pass wrote the elements back to elements() (its last step)
   };
   // open_first: the team first opens the step (kick, drift, displacement test) and ends at
   // once, with steps = 0 and that pass's excess, if a rebuild is due before the forces.
@@ -205,50 +186,13 @@ class World {
   bool mortar_drag_on() const;
   // The mortar's drag on the fibres over h (core/mortar.h), after the Verlet step.
   void apply_mortar_drag(double h);
-  void check_finite();
-  // The elements the stepping works on: the internal copy when laid out by owner, elements_
-  // otherwise. gather_elements fills the copy from elements_ (every field: callers may write
-  // any); scatter_elements writes back what the stepping changes (poses, velocities, forces),
-  // if the copy holds the state (hot_current_). The step's team does both in its passes
-  // (between_on_team) when it can: each thread copies its own elements, no pass of its own.
-  ElementArrays& hot() { return list_.element_order().empty() ? elements_ : internal_elements_; }
-  void gather_elements();
-  void scatter_elements();
-  void size_internal_elements();
-  void copy_in(size_t i) {
-    const size_t u = list_.element_order()[i];
-    const ElementArrays& U = elements_;
-    ElementArrays& I = internal_elements_;
-    I.position_m[i] = U.position_m[u];
-    I.velocity_m_per_s[i] = U.velocity_m_per_s[u];
-    I.angular_velocity_rad_per_s[i] = U.angular_velocity_rad_per_s[u];
-    I.force_N[i] = U.force_N[u];
-    I.torque_N_m[i] = U.torque_N_m[u];
-    I.core_radius_m[i] = U.core_radius_m[u];
-    I.outer_radius_m[i] = U.outer_radius_m[u];
-    I.mass_kg[i] = U.mass_kg[u];
-    I.inertia_kg_m2[i] = U.inertia_kg_m2[u];
-    I.fixed[i] = U.fixed[u];
-  }
-  void copy_out(size_t i) {
-    const size_t u = list_.element_order()[i];
-    ElementArrays& U = elements_;
-    const ElementArrays& I = internal_elements_;
-    U.position_m[u] = I.position_m[i];
-    U.velocity_m_per_s[u] = I.velocity_m_per_s[i];
-    U.angular_velocity_rad_per_s[u] = I.angular_velocity_rad_per_s[i];
-    U.force_N[u] = I.force_N[i];
-    U.torque_N_m[u] = I.torque_N_m[i];
-  }
+  void check_finite() const;
   // Poses of the moving walls at time t (one that moved half the skin since the last rebuild
   // calls for a new list, as a body does: VerletList::walls_moved_half_skin).
   void move_walls(double t_s);
 
   WorldConfig config_;
-  ElementArrays elements_;           // the user's order (elements())
-  ElementArrays internal_elements_;  // in list_.element_order() while step() runs (hot())
-  bool stepping_ = false;            // inside step()
-  bool hot_current_ = false;         // inside step(): internal_elements_ holds the state
+  ElementArrays elements_;
   FibreArrays fibres_;
   FibreGeometry fibre_geometry_;
   bool has_fibre_geometry_ = false;

@@ -151,8 +151,7 @@ class PairLoop {
 template <class Law>
 inline bool PairLoop::evaluate(Law, long p) {
   constexpr bool wall = Law::kWall;
-  // Internal indices (PairList::slot): a and b are the key's, in the arrays' order.
-  const uint32_t a = uint32_t(P_.slot[p] >> 32), b = uint32_t(P_.slot[p]);
+  const uint32_t a = uint32_t(P_.key[p] >> 32), b = uint32_t(P_.key[p]);
   ContactHistory& h = P_.hist[p];
   // Positions first: most list entries are apart (the skin), and those need no velocities.
   const Vec3& xa = position(a);
@@ -245,9 +244,9 @@ size_t World::pairs_on_team() {
   PairList& P = list_.pairs();
   const long np = long(P.size());
   const size_t M = fibre_geometry_.member_m.size();
-  auto& E = hot();
+  auto& E = elements_;
   const auto& F = fibres_;
-  PairLoop loop(P, E, fibres_, walls_, fibre_geometry_, config_, dt_s_, record_pair_forces_, hard_members_last_.data(),
+  PairLoop loop(P, elements_, fibres_, walls_, fibre_geometry_, config_, dt_s_, record_pair_forces_, hard_members_last_.data(),
                 hard_members_now_.data());
   const long ne = long(E.size()), nm = long(F.size() * M);
   const Vec3 g = config_.gravity_m_per_s2;
@@ -360,8 +359,7 @@ std::vector<World::PairForce> World::pair_forces() const {
   auto centre = [&](uint32_t id) -> const Vec3& {
     return is_member(id) ? fibres_.position_m[(id & ~kFibreBit) / M] : elements_.position_m[id];
   };
-  for (size_t r = 0; r < P.size(); ++r) {  // in key order
-    const size_t p = P.at_rank(r);
+  for (size_t p = 0; p < P.size(); ++p) {
     if (!P.active[p] || P.cls[p] == PairClass::kBallWall || P.cls[p] == PairClass::kClumpWall) continue;
     const uint32_t a = uint32_t(P.key[p] >> 32), b = uint32_t(P.key[p]);
     // l = (x_a - s_a) + min_image(s_a - s_b) + (s_b - x_b): exact for a fibre of any length.
@@ -374,8 +372,7 @@ std::vector<World::PairForce> World::pair_forces() const {
 World::ContactState World::contact_state() const {
   ContactState s;
   const PairList& P = list_.pairs();
-  for (size_t r = 0; r < P.size(); ++r) {  // in key order
-    const size_t p = P.at_rank(r);
+  for (size_t p = 0; p < P.size(); ++p) {
     s.key.push_back(P.key[p]);
     for (int i = 0; i < 3; ++i) s.shear_force_N.push_back(P.hist[p].shear_force_N[i]);
     s.plastic_m.push_back(P.hist[p].normal_plastic_m);

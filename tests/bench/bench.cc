@@ -94,6 +94,10 @@ struct Options {
   // Run the shipped C3 cast to write_at_s and write the bodies' state for --case c3cast.
   std::string write_c3cast_path;
   double write_at_s = 0.25;
+  // B1's spheres loaded in ascending order of this coordinate (0 x, 1 y, 2 z) instead of the
+  // position file's: how much the second thread gains from the memory order of the input
+  // (docs/benchmarks.md §6). -1: the file's order.
+  int sort_b1_axis = -1;
 };
 
 // The skin options applied to a case's configuration (before its world is made).
@@ -186,6 +190,14 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   app.add_option("--write-c3cast-state", o.write_c3cast_path,
                  "run the shipped C3 cast to --at-s and write the state that --case c3cast starts from (data/c3cast.state)")
       ->type_name("FILE");
+  cl.add_parsed(
+        "--sort-b1",
+        [&o](const std::string& text) -> std::string {
+          if (text.size() != 1 || text[0] < 'x' || text[0] > 'z') return "'" + text + "' (allowed: x, y, z)";
+          o.sort_b1_axis = text[0] - 'x';
+          return "";
+        },
+        "AXIS", "load B1's spheres in ascending AXIS coordinate (x, y or z) instead of the file's order");
   cl.add_number("--at-s", o.write_at_s, cli::NumberRange::above(0.0, "s"), "S", "cast time of --write-c3cast-state (default 0.25)");
   const auto done = cl.parse(argc, argv);
   if (!done && o.cases.empty() && o.write_c3cast_path.empty()) {
@@ -258,7 +270,11 @@ Case make_b1(const Options& o, bool big) {
   k.world = std::make_unique<World>(cfg);
   World& w = *k.world;
   w.set_walls(sfrscc::core::closed_box_walls(Vec3::Constant(kBox_m)));
-  const auto rows = read_rows(o.data_dir + "/" + name + ".txt", 3, big ? 20000 : 2000);
+  auto rows = read_rows(o.data_dir + "/" + name + ".txt", 3, big ? 20000 : 2000);
+  if (o.sort_b1_axis >= 0) {
+    const size_t a = size_t(o.sort_b1_axis);
+    std::stable_sort(rows.begin(), rows.end(), [a](const auto& p, const auto& q) { return p[a] < q[a]; });
+  }
   const double m_kg = sphere_mass_kg(d_m, kBenchDensity_kg_per_m3);
   for (const auto& r : rows) w.add_element(Vec3(r[0], r[1], r[2]), 0.5 * d_m, 0.5 * d_m, m_kg);
   set_bench_time_step(w, dt_s, name);
